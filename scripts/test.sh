@@ -2,6 +2,13 @@
 # Install Glide Station with its test tools into .venv, lint, and run the whole test suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Debian packages the tests use for real: Chromium (browser tests) and a PostgreSQL server
+if ! command -v chromium >/dev/null || ! ls /usr/lib/postgresql/*/bin/pg_ctl >/dev/null 2>&1; then
+    sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo=sudo
+    $sudo apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q chromium postgresql
+fi
 python3 -m venv .venv
 .venv/bin/pip install --quiet --disable-pip-version-check -e '.[test]'
 .venv/bin/ruff check .
