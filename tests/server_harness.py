@@ -33,9 +33,12 @@ def _free_port() -> int:
 class Server:
     """One ``glidestation serve`` process on a data directory."""
 
-    def __init__(self, data_dir: Path, token: str | None = TOKEN) -> None:
+    def __init__(
+        self, data_dir: Path, token: str | None = TOKEN, database_url: str | None = None
+    ) -> None:
         self.data_dir = data_dir
         self.token = token
+        self.database_url = database_url  # None: SQLite in the data directory
         self.proc: subprocess.Popen | None = None
         self.url = ""
         self.starts = 0
@@ -49,6 +52,8 @@ class Server:
         )
         if self.token:
             env["GLIDESTATION_TOKEN"] = self.token
+        if self.database_url:
+            env["GLIDESTATION_DATABASE_URL"] = self.database_url
         env.update(self.extra_env)
         self.starts += 1
         self.log = self.data_dir.parent / f"{self.data_dir.name}-{self.starts}.log"
@@ -82,10 +87,28 @@ class Server:
         return GlideStation(self.url, token=token or self.token)
 
 
+class Databases:
+    """Fresh databases of one backend for the servers a test module starts."""
+
+    def __init__(self, backend: str, request: pytest.FixtureRequest) -> None:
+        self.backend = backend
+        self._postgres = request.getfixturevalue("postgres") if backend == "postgresql" else None
+
+    def url(self) -> str | None:
+        """A new empty database's URL; None for SQLite (a file in the server's data dir)."""
+        return self._postgres.new_database() if self._postgres else None
+
+
+@pytest.fixture(scope="module", params=["sqlite", "postgresql"])
+def databases(request: pytest.FixtureRequest) -> Databases:
+    """Every service test module runs once on SQLite and once on a real PostgreSQL server."""
+    return Databases(request.param, request)
+
+
 @pytest.fixture(scope="module")
-def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
-    """A server on a fresh data directory, one per test module."""
-    s = Server(tmp_path_factory.mktemp("gs") / "data")
+def server(tmp_path_factory: pytest.TempPathFactory, databases: Databases) -> Iterator[Server]:
+    """A server on a fresh data directory and database, one per test module."""
+    s = Server(tmp_path_factory.mktemp("gs") / "data", database_url=databases.url())
     s.start()
     yield s
     s.kill()

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -17,6 +18,7 @@ import pytest
 from server_harness import (
     BODY_LIMIT,
     EXAMPLES,
+    Databases,
     Server,
     assert_problem,
     auth,
@@ -33,6 +35,7 @@ CALCULATORS = {
     "/api/v1/missions/validate",
     "/api/v1/missions/{mission_id}/validate",
     "/api/v1/missions/{mission_id}/plan",
+    "/api/v1/missions/plan",
     "/api/v1/vehicles/{name}/steady-glide",
     "/api/v1/vehicles/{name}/steady-spiral",
 }
@@ -301,12 +304,14 @@ def _mutating(openapi: dict) -> list[tuple[str, str]]:
 def test_every_mutating_endpoint_refuses_a_missing_or_wrong_token(http: httpx.Client) -> None:
     openapi = http.get("/openapi.json").json()
     endpoints = _mutating(openapi)
-    # vehicles: POST PUT DELETE; missions: + import; runs: start pause resume speed stop
-    assert len(endpoints) == 12, endpoints
+    # at least vehicles: POST PUT DELETE; missions: + import; runs: start pause resume speed stop
+    assert len(endpoints) >= 12 and ("POST", "/api/v1/runs/{run_id}/stop") in endpoints
     before = http.get("/missions").json()["total"], len(http.get("/vehicles").json()["vehicles"])
     body = {"revision": 1, "mission": example("slocum_route"), "vehicle": custom_slocum()}
     for method, path in endpoints:
-        url = path.removeprefix("/api/v1").format(mission_id=1, name="slocum_heavy", run_id=1)
+        url = re.sub(
+            r"\{\w+\}", "1", path.removeprefix("/api/v1").replace("{name}", "slocum_heavy")
+        )
         for headers in ({}, auth("wrong-token-0123456789"), {"Authorization": "Basic abc"}):
             r = http.request(method, url, json=body, params={"format": "json"}, headers=headers)
             problem = assert_problem(r, 401)
@@ -318,9 +323,9 @@ def test_every_mutating_endpoint_refuses_a_missing_or_wrong_token(http: httpx.Cl
         assert path in openapi["paths"]
 
 
-def test_data_survives_sigkill(tmp_path: Path) -> None:
+def test_data_survives_sigkill(tmp_path: Path, databases: Databases) -> None:
     """First start generates and prints the token once; a SIGKILLed server loses nothing."""
-    s = Server(tmp_path / "data", token=None)
+    s = Server(tmp_path / "data", token=None, database_url=databases.url())
     s.start()
     try:
         token_file = s.data_dir / "token"

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import httpx
 import pytest
-from server_harness import TOKEN, Server, assert_problem, auth, example
+from server_harness import TOKEN, Databases, Server, assert_problem, auth, example
 
 import sim_core
 from server.client import ApiError, GlideStation
@@ -153,8 +153,8 @@ def test_run_endpoints_refuse_a_missing_or_wrong_token(
         assert refused.value.status == 401
 
 
-def test_a_killed_server_leaves_its_run_interrupted(tmp_path: Path) -> None:
-    s = Server(tmp_path / "data", token=TOKEN)
+def test_a_killed_server_leaves_its_run_interrupted(tmp_path: Path, databases: Databases) -> None:
+    s = Server(tmp_path / "data", token=TOKEN, database_url=databases.url())
     s.start()
     try:
         with s.client() as gs:

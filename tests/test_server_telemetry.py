@@ -18,7 +18,7 @@ from itertools import pairwise
 
 import httpx
 import pytest
-from server_harness import Server, assert_problem, example
+from server_harness import Databases, Server, assert_problem, example
 
 from server.client import GlideStation
 from server.telemetry import COLUMNS
@@ -29,8 +29,8 @@ CONTROL_DT = 1.0
 
 
 @pytest.fixture(scope="module")
-def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
-    s = Server(tmp_path_factory.mktemp("gs") / "data")
+def server(tmp_path_factory: pytest.TempPathFactory, databases: Databases) -> Iterator[Server]:
+    s = Server(tmp_path_factory.mktemp("gs") / "data", database_url=databases.url())
     s.extra_env["GLIDESTATION_TELEMETRY_EVERY_S"] = str(EVERY_S)
     s.start()
     yield s

@@ -21,11 +21,11 @@ from sqlalchemy import (
     Text,
     TypeDecorator,
 )
-from sqlalchemy.dialects.postgresql import JSONB
 from sqlalchemy.engine import Dialect
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
-Document = JSON().with_variant(JSONB(), "postgresql")
+# PostgreSQL json, not jsonb: a document (and a telemetry row) keeps its key order as saved
+Document = JSON()
 
 
 class UTCDateTime(TypeDecorator[datetime]):
