@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -12,21 +13,29 @@ WGS84_F = 1.0 / 298.257223563
 WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
 
 
-def _ecef(lat: float, lon: float, h: float = 0.0) -> np.ndarray:
-    s, c = math.sin(lat), math.cos(lat)
-    n = WGS84_A / math.sqrt(1.0 - WGS84_E2 * s * s)
-    return np.array(
-        [(n + h) * c * math.cos(lon), (n + h) * c * math.sin(lon), (n * (1 - WGS84_E2) + h) * s]
-    )
+def _ecef(lat: np.ndarray, lon: np.ndarray) -> np.ndarray:
+    """Earth-centred coordinates (..., 3) of points on the ellipsoid (radians)."""
+    s, c = np.sin(lat), np.cos(lat)
+    n = WGS84_A / np.sqrt(1.0 - WGS84_E2 * s * s)
+    return np.stack([n * c * np.cos(lon), n * c * np.sin(lon), n * (1 - WGS84_E2) * s], axis=-1)
 
 
 @dataclass(frozen=True)
 class LocalFrame:
-    """North-east-down plane tangent to the ellipsoid at the origin (degrees at this edge)."""
+    """North-east-down plane tangent to the ellipsoid at the origin (degrees at this edge).
+
+    The ``*_arrays`` methods convert whole tracks at once; the scalar ones are the same maths
+    for one point.
+    """
 
     lat_deg: float
     lon_deg: float
 
+    @cached_property
+    def _origin_ecef(self) -> np.ndarray:
+        return _ecef(np.radians(self.lat_deg), np.radians(self.lon_deg))
+
+    @cached_property
     def _rotation(self) -> np.ndarray:
         lat, lon = math.radians(self.lat_deg), math.radians(self.lon_deg)
         sl, cl = math.sin(lat), math.cos(lat)
@@ -34,22 +43,33 @@ class LocalFrame:
         # rows: north, east, down in ECEF
         return np.array([[-sl * co, -sl * so, cl], [-so, co, 0.0], [-cl * co, -cl * so, -sl]])
 
+    def to_local_arrays(
+        self, lat_deg: np.ndarray, lon_deg: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        d = _ecef(np.radians(lat_deg), np.radians(lon_deg)) - self._origin_ecef
+        ned = d @ self._rotation.T
+        return ned[..., 0], ned[..., 1]
+
+    def to_geodetic_arrays(
+        self, north_m: np.ndarray, east_m: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The points on the ellipsoid whose tangent-plane projections are (north, east)."""
+        north_m, east_m = np.asarray(north_m, float), np.asarray(east_m, float)
+        lat = np.full(north_m.shape, self.lat_deg)
+        lon = np.full(north_m.shape, self.lon_deg)
+        for _ in range(6):  # Newton on the forward map; converges in 2-3 steps near the origin
+            n, e = self.to_local_arrays(lat, lon)
+            dn, de = north_m - n, east_m - e
+            if np.all(np.abs(dn) < 1e-6) and np.all(np.abs(de) < 1e-6):
+                break
+            lat = lat + np.degrees(dn / WGS84_A)
+            lon = lon + np.degrees(de / (WGS84_A * np.cos(np.radians(lat))))
+        return lat, lon
+
     def to_local(self, lat_deg: float, lon_deg: float) -> tuple[float, float]:
-        d = _ecef(math.radians(lat_deg), math.radians(lon_deg)) - _ecef(
-            math.radians(self.lat_deg), math.radians(self.lon_deg)
-        )
-        n, e, _ = self._rotation() @ d
+        n, e = self.to_local_arrays(np.float64(lat_deg), np.float64(lon_deg))
         return float(n), float(e)
 
     def to_geodetic(self, north_m: float, east_m: float) -> tuple[float, float]:
-        """The point on the ellipsoid whose tangent-plane projection is (north, east)."""
-        lat, lon = self.lat_deg, self.lon_deg
-        for _ in range(6):  # Newton on the forward map; converges in 2-3 steps near the origin
-            n, e = self.to_local(lat, lon)
-            dn, de = north_m - n, east_m - e
-            if abs(dn) < 1e-6 and abs(de) < 1e-6:
-                break
-            r = WGS84_A
-            lat += math.degrees(dn / r)
-            lon += math.degrees(de / (r * math.cos(math.radians(lat))))
-        return lat, lon
+        lat, lon = self.to_geodetic_arrays(np.float64(north_m), np.float64(east_m))
+        return float(lat), float(lon)

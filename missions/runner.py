@@ -240,7 +240,8 @@ class MissionRunner:
                 continue
             if not self.aborting and not self.stack and self._surfacing_due(b, nav):
                 trig = self.resolved.mission.surfacing
-                self.stack.append(SurfaceBehaviour(trig.gps_fix_s, trig.comms_s))
+                reason = "requested" if self.ctx.surface_requested else "scheduled"
+                self.stack.append(SurfaceBehaviour(trig.gps_fix_s, trig.comms_s, reason))
                 sp = None
         if sp.mode == "docked":
             hold = getattr(self.active, "hold", None)

@@ -8,7 +8,7 @@ limits that hold for the whole mission. Angles are degrees and speeds m/s at thi
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
@@ -244,13 +244,24 @@ class Start(_Strict):
     heading_deg: HeadingDeg = 0.0
 
 
+def _environment_or_name(schema: dict[str, Any]) -> None:
+    """In the JSON Schema, ``environment`` is a document or a name (see ``parse_mission``)."""
+    ref = schema.pop("$ref", None) or schema.pop("allOf")[0]["$ref"]
+    schema["anyOf"] = [{"$ref": ref}, {"type": "string", "minLength": 1}]
+
+
 class Mission(_Strict):
     schema_: Literal["glidestation.mission/1"] = Field(alias="schema", default=SCHEMA_ID)
     name: str = Field(min_length=1, max_length=200)
     vehicle: str = Field(description="preset name or vehicle file")
     origin: GeoOrigin
     start: Start = Start()
-    environment: Environment = Field(default_factory=Environment)
+    environment: Environment = Field(
+        default_factory=Environment,
+        description="the water, currents and seabed; or the name of a bundled site or stored "
+        "environment, replaced by its document when the mission is loaded",
+        json_schema_extra=_environment_or_name,
+    )
     behaviours: list[Behaviour] = Field(min_length=1, max_length=MAX_BEHAVIOURS)
     surfacing: SurfacingTriggers = SurfacingTriggers()
     safety: Safety = Safety()

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -49,10 +49,31 @@ class MissionError(GlideStationError):
 _TAGS = frozenset({"yo", "goto", "spiral", "hover", "surface", "dock", "constant", "teos10"})
 
 
-def parse_mission(doc: Any) -> Mission:
-    """Validate a mission document (parsed YAML/JSON) against the schema."""
+EnvironmentLookup = Callable[[str], Mapping[str, Any] | None]
+
+
+def _named_environment(name: str, lookup: EnvironmentLookup | None) -> Mapping[str, Any]:
+    """The document of the environment a mission names: one of ``lookup``'s, or a site."""
+    doc = lookup(name) if lookup is not None else None
+    if doc is not None:
+        return doc
+    if name in sim_core.sites():
+        return sim_core.site_document(name)
+    known = ", ".join(sim_core.sites())
+    reason = f"no such environment; bundled sites are {known}, or a stored environment's name"
+    raise MissionError([Issue("environment", name, reason)])
+
+
+def parse_mission(doc: Any, environments: EnvironmentLookup | None = None) -> Mission:
+    """Validate a mission document (parsed YAML/JSON) against the schema.
+
+    An ``environment`` given by name is replaced by that environment's document (from
+    ``environments``, else a bundled site), so the mission carries the water it flies in.
+    """
     if not isinstance(doc, Mapping):
         raise MissionError([Issue("(mission)", type(doc).__name__, "a mission is a mapping")])
+    if isinstance(doc.get("environment"), str):
+        doc = {**doc, "environment": _named_environment(doc["environment"], environments)}
     try:
         return Mission.model_validate(doc)
     except ValidationError as e:
@@ -131,12 +152,17 @@ def _glide_feasible(
     return issues
 
 
-def resolve(mission: Mission) -> ResolvedMission:
-    """Check the mission against its vehicle and environment; every problem is reported."""
-    try:
-        vehicle = sim_core.load_vehicle(mission.vehicle)
-    except GlideStationError as e:
-        raise MissionError([Issue("vehicle", mission.vehicle, e.message)]) from None
+def resolve(mission: Mission, vehicle: Vehicle | None = None) -> ResolvedMission:
+    """Check the mission against its vehicle and environment; every problem is reported.
+
+    ``vehicle`` flies instead of the one the mission names (a variant built from a document,
+    as ensembles and sweeps do).
+    """
+    if vehicle is None:
+        try:
+            vehicle = sim_core.load_vehicle(mission.vehicle)
+        except GlideStationError as e:
+            raise MissionError([Issue("vehicle", mission.vehicle, e.message)]) from None
     env = mission.environment
     frame = LocalFrame(mission.origin.lat_deg, mission.origin.lon_deg)
     rating = vehicle.spec.limits.max_depth_m.value

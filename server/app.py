@@ -8,6 +8,7 @@ as it listens.
 from __future__ import annotations
 
 import logging
+import re
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from importlib.metadata import PackageNotFoundError
@@ -23,13 +24,19 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from missions.schema import Mission
 from sim_core.vehicle_spec import VehicleSpec
 
-from . import problems
+from . import batch_routes, environment_routes, problems
 from .db import Database, migrate
+from .mavlink import Gateway
+from .mavlink import routes as mavlink_routes
+from .mavlink.backend import Backend
 from .routes import API_PREFIX, router
 from .run_manager import RunManager
 from .schemas import Problem
 from .services import VehicleCatalogue
 from .settings import Settings, load_token, prepare_data_dir
+from .viewer import relay as viewer_relay
+from .viewer.viewer import Viewer
+from .web import mount_web
 
 log = logging.getLogger("glidestation.server")
 
@@ -116,13 +123,39 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         db, settings.max_concurrent_runs, settings.max_run_sim_s, data_dir,
         settings.telemetry_every_s,
     )  # fmt: skip
+    catalogue = VehicleCatalogue(data_dir / "scratch")
+    mavlink = (
+        Gateway(
+            Backend(db, runs, catalogue),
+            settings.mavlink_host,
+            settings.mavlink_base_port,
+            settings.mavlink_system_id_start,
+            settings.mavlink_autopilot,
+            {k: v.get_secret_value() for k, v in settings.mavlink_signing.items()},
+            None if settings.mavlink_speed == "max" else float(settings.mavlink_speed),
+            data_dir,
+        )
+        if settings.mavlink
+        else None
+    )
     interrupted = runs.recover()
     if interrupted:
         log.warning("%d run(s) left unfinished by the last server marked interrupted", interrupted)
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        viewer = None
+        if settings.viewer:  # viser's own thread and loopback port, up while the app is
+            viewer = Viewer(runs, db, app.state.catalogue, settings.viewer_port)
+        app.state.viewer = viewer
+        if mavlink is not None:
+            mavlink.start()
         yield
+        if mavlink is not None:
+            mavlink.stop()
+        if viewer is not None:
+            viewer.stop()
+        app.state.batch.shutdown()
         runs.shutdown()
         db.dispose()
 
@@ -148,10 +181,15 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.database_revision = revision
     app.state.runs = runs
     app.state.data_dir = data_dir
-    app.state.catalogue = VehicleCatalogue(data_dir / "scratch")
+    app.state.catalogue = catalogue
+    app.state.mavlink = mavlink
     app.openapi = lambda: _openapi(app)  # type: ignore[method-assign]
     problems.install(app)
     app.include_router(router)
+    app.include_router(environment_routes.router)
+    app.include_router(mavlink_routes.router)
+    app.include_router(viewer_relay.router)
+    batch_routes.install(app, settings)  # ensembles and sweeps on Dask
     # added innermost first: errors → body limit → CORS (outermost, answers preflights)
     app.add_middleware(problems.InternalErrors)
     app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
@@ -162,7 +200,21 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             allow_methods=["GET", "POST", "PUT", "DELETE"],
             allow_headers=["Authorization", "Content-Type"],
         )
+    mount_web(app)  # last: the page answers only what no route above does
     return app
+
+
+class RedactTokens(logging.Filter):
+    """Blanks ``token=`` query values (browsers' WebSocket URLs carry the API token) in the
+    server's log lines: no secret in the logs."""
+
+    PATTERN = re.compile(r"(token=)[^&\s\"']+")
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        message = record.getMessage()
+        if "token=" in message:
+            record.msg, record.args = self.PATTERN.sub(r"\1***", message), ()
+        return True
 
 
 def serve(host: str | None = None, port: int | None = None) -> None:
@@ -184,4 +236,10 @@ def serve(host: str | None = None, port: int | None = None) -> None:
         print("API token: from GLIDESTATION_TOKEN", flush=True)
     print(f"Data in {settings.data_dir}; API at http://{settings.host}:{settings.port}{API_PREFIX}",
           flush=True)  # fmt: skip
-    uvicorn.run(app, host=settings.host, port=settings.port, log_level="info")
+    # the token is printed only once, above: the page asks for it, or takes it from a
+    # #token=… fragment of its URL (never sent to the server)
+    print(f"Planner at http://{settings.host}:{settings.port}/", flush=True)
+    config = uvicorn.Config(app, host=settings.host, port=settings.port, log_level="info")
+    for name in ("uvicorn.access", "uvicorn.error"):  # after uvicorn has set its logging up
+        logging.getLogger(name).addFilter(RedactTokens())
+    uvicorn.Server(config).run()

@@ -13,6 +13,7 @@ import os
 import sys
 import time
 from collections.abc import Callable, Sequence
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +27,8 @@ from sim_core import Controls, CurrentField, Environment, InitialState
 from sim_core.errors import GlideStationError, SimulationError
 from sim_core.simulation import summarize
 from sim_core.vehicle_spec import VehicleSpec
+
+from . import batch_cli
 
 
 class UsageError(GlideStationError):
@@ -278,6 +281,7 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
     resolved = resolve(load_mission(args.mission))
     speed = None if args.speed == "max" else float(args.speed.rstrip("x"))
     progress = _Progress()
+    started = datetime.now(UTC)
     result = MissionRunner(
         resolved, dt=args.dt, record_dt=args.record_dt, speed_factor=speed, progress=progress,
         navigation=args.navigation, controller=args.controller,
@@ -285,6 +289,9 @@ def cmd_run(args: argparse.Namespace) -> dict[str, Any]:
     progress.close()
     if args.out:
         write_run(result, Path(args.out))
+        from .exports import write_flown  # netCDF4 and the database models: only when asked
+
+        write_flown(result, resolved.mission, started, Path(args.out))
     if args.plot:
         plot_run(result, Path(args.plot))
     summary = dict(result.summary)
@@ -346,7 +353,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = add("run", cmd_run, "fly a mission in the full simulation")
     p.add_argument("mission", help="mission file (YAML or JSON)")
     p.add_argument("--speed", default="max", help="1, 10, 100 (times real time) or max")
-    p.add_argument("--out", help="directory for the trajectory, events and summary")
+    p.add_argument(
+        "--out", help="directory for the trajectory, events, summary and NetCDF exports "
+        "(run.nc: IOOS Glider DAC, run-og1.nc: OceanGliders OG1)",
+    )  # fmt: skip
     p.add_argument("--plot", help="PNG file with depth, pitch, speed, buoyancy, battery, track")
     p.add_argument("--dt", type=_finite, help="physics step (default: the vehicle's)")
     p.add_argument("--record-dt", type=_finite, default=1.0, help="trajectory row interval")
@@ -358,6 +368,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--controller", choices=["pid", "backstepping"], default="pid",
         help="hover and propelled loops: the default or the adaptive backstepping design",
     )  # fmt: skip
+
+    batch_cli.add_commands(add)
 
     p = sub.add_parser(
         "serve", help="run the REST API service",

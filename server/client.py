@@ -211,6 +211,10 @@ class GlideStation:
     def set_run_speed(self, run_id: int, speed: int | str) -> dict[str, Any]:
         return self._json("POST", f"/runs/{run_id}/speed", json={"speed": speed})
 
+    def surface_run(self, run_id: int) -> dict[str, Any]:
+        """Ask the vehicle to surface at its next chance, then carry on."""
+        return self._json("POST", f"/runs/{run_id}/surface")
+
     def stop_run(self, run_id: int) -> dict[str, Any]:
         return self._json("POST", f"/runs/{run_id}/stop")
 
@@ -233,3 +237,68 @@ class GlideStation:
         if kind not in DOWNLOADS:
             raise ValueError(f"kind must be one of {', '.join(DOWNLOADS)}, not {kind!r}")
         return self._request("GET", f"/runs/{run_id}/{kind}", params=params).text
+
+    def download_netcdf(self, run_id: int, convention: str = "glider-dac") -> bytes:
+        """A run as a NetCDF file: ``glider-dac`` (IOOS Glider DAC 2.0) or ``og1``
+        (OceanGliders); open it with ``netCDF4.Dataset("x.nc", memory=data)``."""
+        return self._request(
+            "GET", f"/runs/{run_id}/telemetry.nc", params={"convention": convention}
+        ).content
+
+    # MAVLink ---------------------------------------------------------------------------------
+    def mavlink_vehicles(self) -> dict[str, Any]:
+        """The gateway's vehicles: ports, system ids, modes and the runs they fly."""
+        return self._json("GET", "/mavlink/vehicles")
+
+    def open_mavlink_vehicle(self, mission_id: int, **options: Any) -> dict[str, Any]:
+        """A MAVLink vehicle for a stored mission; options ``port``, ``system_id``,
+        ``autopilot`` ("ardupilot" or "px4")."""
+        return self._json("POST", "/mavlink/vehicles", json={"mission_id": mission_id, **options})
+
+    def close_mavlink_vehicle(self, system_id: int) -> None:
+        self._request("DELETE", f"/mavlink/vehicles/{system_id}")
+
+    def download_tlog(self, run_id: int) -> bytes:
+        """The MAVLink telemetry log of a run flown by a gateway vehicle."""
+        return self._request("GET", f"/runs/{run_id}/tlog").content
+
+    # ensembles and sweeps ----------------------------------------------------------------------
+    def start_ensemble(
+        self,
+        members: int,
+        *,
+        mission_id: int | None = None,
+        mission: Mapping[str, Any] | None = None,
+        perturbations: Mapping[str, Any] | None = None,
+        seed: int = 0,
+    ) -> dict[str, Any]:
+        """Fly ``members`` perturbed copies of a stored mission or of a mission document."""
+        body: dict[str, Any] = {"members": members, "seed": seed}
+        given = (("mission_id", mission_id), ("mission", mission), ("perturbations", perturbations))
+        body.update({k: v for k, v in given if v is not None})
+        return self._json("POST", "/ensembles", json=body)
+
+    def start_sweep(self, spec: Mapping[str, Any]) -> dict[str, Any]:
+        return self._json("POST", "/sweeps", json={"spec": dict(spec)})
+
+    def batch_status(self, kind: str, job_id: int) -> dict[str, Any]:
+        """``kind`` is ``ensembles`` or ``sweeps``: status, ``done``, ``failed``, ``progress``."""
+        return self._json("GET", f"/{kind}/{job_id}")
+
+    def wait_for_batch(
+        self, kind: str, job_id: int, timeout: float = 3600.0, poll: float = 0.5
+    ) -> dict[str, Any]:
+        """Poll an ensemble or sweep until it has finished; its final status."""
+        deadline = time.monotonic() + timeout
+        while (job := self.batch_status(kind, job_id))["status"] in ("queued", "running"):
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"{kind} {job_id} still {job['status']} after {timeout} s")
+            time.sleep(poll)
+        return job
+
+    def batch_results(self, kind: str, job_id: int) -> dict[str, Any]:
+        """An ensemble's aggregate (``summary``) or a sweep's points (``results``) so far."""
+        return self._json("GET", f"/{kind}/{job_id}/results")
+
+    def cancel_batch(self, kind: str, job_id: int) -> dict[str, Any]:
+        return self._json("POST", f"/{kind}/{job_id}/cancel")

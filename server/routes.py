@@ -7,13 +7,14 @@ Mutating endpoints need the API token. Reads, and the calculators that change no
 from __future__ import annotations
 
 import hmac
+import logging
 import re
 from collections.abc import Iterator
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as package_version
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends, Query, Request, Response, WebSocket
+from fastapi import APIRouter, Body, Depends, Path, Query, Request, Response, WebSocket
 from fastapi.responses import StreamingResponse
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from sqlalchemy import text
@@ -23,8 +24,8 @@ from missions.schema import SCHEMA_ID as MISSION_SCHEMA
 from sim_core import Vehicle
 from sim_core.vehicle_spec import SCHEMA_ID as VEHICLE_SCHEMA
 
-from . import services, store, stream, telemetry
-from .db.models import MissionRecord, RunRecord
+from . import exports, services, store, stream, telemetry
+from .db.models import EnvironmentRecord, MissionRecord, RunRecord
 from .problems import CONFLICT, INVALID_VEHICLE, NOT_FOUND, UNAUTHORIZED, ApiProblem, issue
 from .run_manager import RunManager, run_fields
 from .schemas import (
@@ -54,6 +55,7 @@ from .schemas import (
 )
 
 API_PREFIX = "/api/v1"
+log = logging.getLogger("glidestation.server")
 _bearer = HTTPBearer(auto_error=False, description="the API token")
 
 
@@ -92,6 +94,10 @@ async def raw_body(request: Request) -> bytes:
 
 
 Db = Annotated[Session, Depends(db_session)]
+ROW_ID_MAX = 2**63 - 1  # the databases' integer keys; larger ids are refused, not overflowed
+RowId = Annotated[int, Path(ge=1, le=ROW_ID_MAX)]
+MissionId = RunId = RowId
+Offset = Annotated[int, Query(ge=0, le=ROW_ID_MAX)]
 WRITE = [Depends(require_token)]
 READ = [Depends(read_access)]
 
@@ -104,6 +110,14 @@ def _custom(session: Session) -> services.CustomLookup:
     def lookup(name: str) -> dict[str, Any] | None:
         record = store.find_vehicle(session, name)
         return None if record is None else record.document
+
+    return lookup
+
+
+def _environments(session: Session) -> services.EnvironmentLookup:
+    def lookup(name: str) -> dict[str, Any] | None:
+        record = store.find_named(EnvironmentRecord, session, name)
+        return None if record is None else record.document["environment"]
 
     return lookup
 
@@ -248,7 +262,7 @@ def _mission_out(record: MissionRecord) -> MissionOut:
 def list_missions(
     session: Db,
     limit: Annotated[int, Query(ge=1, le=500)] = 50,
-    offset: Annotated[int, Query(ge=0)] = 0,
+    offset: Offset = 0,
 ) -> MissionPage:
     """Missions by id, a page at a time."""
     rows, total = store.list_missions(session, limit, offset)
@@ -269,7 +283,7 @@ def create_mission(
     document: Annotated[MissionDocument, Body(description="a mission document")],
 ) -> MissionOut:
     """Store a mission that passes the schema (``validate`` checks it against its vehicle)."""
-    mission = services.parse(document, _custom(session))
+    mission = services.parse(document, _custom(session), _environments(session))
     record = store.create_mission(session, services.mission_document(mission))
     response.headers["Location"] = f"{API_PREFIX}/missions/{record.id}"
     return _mission_out(record)
@@ -282,7 +296,21 @@ def validate_document(
     document: Annotated[MissionDocument, Body(description="a mission document")],
 ) -> ValidationResult:
     """Schema, vehicle, environment and predictions; 422 with every issue found."""
-    return ValidationResult(**services.validate(document, _custom(session), _catalogue(request)))
+    result = services.validate(
+        document, _custom(session), _catalogue(request), _environments(session)
+    )
+    return ValidationResult(**result)
+
+
+@router.post("/missions/plan", dependencies=READ, tags=["missions"], openapi_extra=MISSION_BODY)
+def plan_document(
+    request: Request,
+    session: Db,
+    document: Annotated[MissionDocument, Body(description="a mission document")],
+) -> dict:
+    """The predictions of an unsaved document (as ``/missions/{id}/plan``), so that editing a
+    draft creates no revisions; 422 with every schema, vehicle or environment issue."""
+    return services.plan(document, _custom(session), _catalogue(request), _environments(session))
 
 
 IMPORT_BODY = {
@@ -316,27 +344,27 @@ def import_mission(
 
 
 @router.get("/missions/{mission_id}", dependencies=READ, tags=["missions"])
-def get_mission(session: Db, mission_id: int) -> MissionOut:
+def get_mission(session: Db, mission_id: MissionId) -> MissionOut:
     return _mission_out(store.get_mission(session, mission_id))
 
 
 @router.put("/missions/{mission_id}", dependencies=WRITE, tags=["missions"])
-def update_mission(session: Db, mission_id: int, body: MissionUpdate) -> MissionOut:
+def update_mission(session: Db, mission_id: MissionId, body: MissionUpdate) -> MissionOut:
     """Replace a mission; ``revision`` must be the one stored (else 409)."""
     store.get_mission(session, mission_id)
-    mission = services.parse(body.mission, _custom(session))
+    mission = services.parse(body.mission, _custom(session), _environments(session))
     document = services.mission_document(mission)
     return _mission_out(store.update_mission(session, mission_id, body.revision, document))
 
 
 @router.delete("/missions/{mission_id}", status_code=204, dependencies=WRITE, tags=["missions"])
-def delete_mission(session: Db, mission_id: int) -> Response:
+def delete_mission(session: Db, mission_id: MissionId) -> Response:
     store.delete_mission(session, mission_id)
     return Response(status_code=204)
 
 
 @router.post("/missions/{mission_id}/validate", dependencies=READ, tags=["missions"])
-def validate_mission(request: Request, session: Db, mission_id: int) -> ValidationResult:
+def validate_mission(request: Request, session: Db, mission_id: MissionId) -> ValidationResult:
     record = store.get_mission(session, mission_id)
     return ValidationResult(
         **services.validate(record.document, _custom(session), _catalogue(request))
@@ -344,7 +372,7 @@ def validate_mission(request: Request, session: Db, mission_id: int) -> Validati
 
 
 @router.post("/missions/{mission_id}/plan", dependencies=READ, tags=["missions"])
-def plan_mission(request: Request, session: Db, mission_id: int) -> dict:
+def plan_mission(request: Request, session: Db, mission_id: MissionId) -> dict:
     """The predictions before flight: legs, ETAs, energy, battery, and whether it fits."""
     record = store.get_mission(session, mission_id)
     return services.plan(record.document, _custom(session), _catalogue(request))
@@ -357,7 +385,7 @@ def _slug(name: str) -> str:
 @router.get("/missions/{mission_id}/export", dependencies=READ, tags=["missions"])
 def export_mission(
     session: Db,
-    mission_id: int,
+    mission_id: MissionId,
     format: Annotated[ExportFormat, Query()] = "json",
 ) -> Response:
     """The mission as a QGC ``.plan``, ``QGC WPL 110`` text or its JSON document."""
@@ -380,18 +408,36 @@ def _speed(speed: RunSpeed) -> float | None:
 
 
 def _run_out(request: Request, session: Session, record: RunRecord) -> RunOut:
-    session.refresh(record)  # the run's worker writes the row meanwhile
-    return RunOut(**run_fields(record, _runs(request).live(record.id)))
+    # the live fields first: a run that has finished by then has its final row committed
+    # (the worker writes it under the lock ``live`` takes), which the refresh then reads
+    live = _runs(request).live(record.id)
+    session.refresh(record)
+    return RunOut(**run_fields(record, live))
+
+
+def _follow_over_mavlink(
+    request: Request, mission: MissionRecord, resolved: Any, run_id: int
+) -> None:
+    """A MAVLink vehicle of the mission follows the new run (the run never waits on it)."""
+    gateway = request.app.state.mavlink
+    control = _runs(request).control(run_id)
+    if gateway is None or control is None:
+        return
+    try:
+        gateway.run_started(mission, resolved, run_id, control)
+    except Exception:
+        log.exception("no MAVLink vehicle for run %d", run_id)
 
 
 @router.post("/missions/{mission_id}/runs", status_code=201, dependencies=WRITE, tags=["runs"])
 def start_run(
-    request: Request, response: Response, session: Db, mission_id: int, body: RunStart
+    request: Request, response: Response, session: Db, mission_id: MissionId, body: RunStart
 ) -> RunOut:
     """Fly the stored mission in the background (validated first: 422 with the issues)."""
     mission = store.get_mission(session, mission_id)
     resolved, plan = services.checked(mission.document, _custom(session), _catalogue(request))
     run_id = _runs(request).start(mission, resolved, plan.duration_s, _speed(body.speed))
+    _follow_over_mavlink(request, mission, resolved, run_id)
     response.headers["Location"] = f"{API_PREFIX}/runs/{run_id}"
     return _run_out(request, session, store.get_run(session, run_id))
 
@@ -401,8 +447,8 @@ def list_runs(
     request: Request,
     session: Db,
     limit: Annotated[int, Query(ge=1, le=500)] = 50,
-    offset: Annotated[int, Query(ge=0)] = 0,
-    mission_id: Annotated[int | None, Query()] = None,
+    offset: Offset = 0,
+    mission_id: Annotated[int | None, Query(ge=1, le=ROW_ID_MAX)] = None,
 ) -> RunPage:
     """Runs by id, a page at a time (optionally of one mission)."""
     rows, total = store.list_runs(session, limit, offset, mission_id)
@@ -411,13 +457,13 @@ def list_runs(
 
 
 @router.get("/runs/{run_id}", dependencies=READ, tags=["runs"])
-def get_run(request: Request, session: Db, run_id: int) -> RunOut:
+def get_run(request: Request, session: Db, run_id: RunId) -> RunOut:
     """Status, progress, sim time and the events so far; the summary once finished."""
     return _run_out(request, session, store.get_run(session, run_id))
 
 
 @router.post("/runs/{run_id}/pause", dependencies=WRITE, tags=["runs"])
-def pause_run(request: Request, session: Db, run_id: int) -> RunOut:
+def pause_run(request: Request, session: Db, run_id: RunId) -> RunOut:
     """Hold the run at its next control update (409 once finished)."""
     record = store.get_run(session, run_id)
     _runs(request).pause(record)
@@ -425,21 +471,30 @@ def pause_run(request: Request, session: Db, run_id: int) -> RunOut:
 
 
 @router.post("/runs/{run_id}/resume", dependencies=WRITE, tags=["runs"])
-def resume_run(request: Request, session: Db, run_id: int) -> RunOut:
+def resume_run(request: Request, session: Db, run_id: RunId) -> RunOut:
     record = store.get_run(session, run_id)
     _runs(request).resume(record)
     return _run_out(request, session, record)
 
 
 @router.post("/runs/{run_id}/speed", dependencies=WRITE, tags=["runs"])
-def set_run_speed(request: Request, session: Db, run_id: int, body: RunSpeedChange) -> RunOut:
+def set_run_speed(request: Request, session: Db, run_id: RunId, body: RunSpeedChange) -> RunOut:
     record = store.get_run(session, run_id)
     _runs(request).set_speed(record, _speed(body.speed))
     return _run_out(request, session, record)
 
 
+@router.post("/runs/{run_id}/surface", dependencies=WRITE, tags=["runs"])
+def surface_run(request: Request, session: Db, run_id: RunId) -> RunOut:
+    """Surface at the next chance (top of a climb; at once on a propelled leg) for a GPS fix
+    and comms, then carry on with the mission; a ``surfaced`` event with reason ``requested``."""
+    record = store.get_run(session, run_id)
+    _runs(request).request_surface(record)
+    return _run_out(request, session, record)
+
+
 @router.post("/runs/{run_id}/stop", dependencies=WRITE, tags=["runs"])
-def stop_run(request: Request, session: Db, run_id: int) -> RunOut:
+def stop_run(request: Request, session: Db, run_id: RunId) -> RunOut:
     """End the run at its next control update; its status becomes ``stopped``."""
     record = store.get_run(session, run_id)
     _runs(request).stop(record)
@@ -465,7 +520,7 @@ def _attachment(run_id: int, name: str) -> dict[str, str]:
 
 @router.get("/runs/{run_id}/telemetry", dependencies=READ, tags=["telemetry"])
 def get_telemetry(
-    session: Db, run_id: int, start_s: StartS = None, end_s: EndS = None, every_s: EveryS = None
+    session: Db, run_id: RunId, start_s: StartS = None, end_s: EndS = None, every_s: EveryS = None
 ) -> TelemetrySeries:
     """The run's stored (decimated) samples in a time range, as columns of arrays."""
     return TelemetrySeries(**telemetry.series(session, run_id, start_s, end_s, every_s))
@@ -476,7 +531,7 @@ def get_telemetry(
     response_model=TelemetrySeries,
 )  # fmt: skip
 def download_telemetry_json(
-    session: Db, run_id: int, start_s: StartS = None, end_s: EndS = None, every_s: EveryS = None
+    session: Db, run_id: RunId, start_s: StartS = None, end_s: EndS = None, every_s: EveryS = None
 ) -> Response:
     """The telemetry query as a file."""
     body = TelemetrySeries(**telemetry.series(session, run_id, start_s, end_s, every_s))
@@ -496,7 +551,7 @@ CSV_RESPONSE: dict[int | str, dict[str, Any]] = {
     response_class=Response, responses=CSV_RESPONSE,
 )  # fmt: skip
 def download_telemetry_csv(
-    session: Db, run_id: int, start_s: StartS = None, end_s: EndS = None, every_s: EveryS = None
+    session: Db, run_id: RunId, start_s: StartS = None, end_s: EndS = None, every_s: EveryS = None
 ) -> Response:
     """The telemetry query as CSV: a header of the column names, one row per sample."""
     cols = telemetry.series(session, run_id, start_s, end_s, every_s)["columns"]
@@ -510,7 +565,7 @@ def download_telemetry_csv(
     "/runs/{run_id}/trajectory.csv", dependencies=READ, tags=["telemetry"],
     response_class=StreamingResponse, responses=CSV_RESPONSE,
 )  # fmt: skip
-def download_trajectory(request: Request, session: Db, run_id: int) -> StreamingResponse:
+def download_trajectory(request: Request, session: Db, run_id: RunId) -> StreamingResponse:
     """Every control update of the run (its full-rate file, as far as written)."""
     store.get_run(session, run_id)
     path = telemetry.trajectory_path(request.app.state.data_dir, run_id)
@@ -523,8 +578,41 @@ def download_trajectory(request: Request, session: Db, run_id: int) -> Streaming
     )  # fmt: skip
 
 
+NETCDF_RESPONSE: dict[int | str, dict[str, Any]] = {
+    200: {
+        "content": {"application/x-netcdf": {"schema": {"type": "string", "format": "binary"}}},
+        "description": "NetCDF-4 file of simulated values in the chosen convention",
+    },
+    404: {"description": "no such run, or it has no trajectory yet"},
+}
+
+
+@router.get(
+    "/runs/{run_id}/telemetry.nc", dependencies=READ, tags=["telemetry"],
+    response_class=Response, responses=NETCDF_RESPONSE,
+)  # fmt: skip
+def download_netcdf(
+    request: Request,
+    session: Db,
+    run_id: RunId,
+    convention: Annotated[
+        exports.Convention,
+        Query(description="IOOS Glider DAC 2.0 trajectory file, or OceanGliders OG1"),
+    ] = "glider-dac",
+) -> Response:
+    """The run (finished, or as far as it has flown) as NetCDF in a glider community format,
+    with its simulated CTD, GPS and dead-reckoned positions; every value is marked simulated.
+    See docs/exports.md."""
+    record = store.get_run(session, run_id)
+    body = exports.netcdf(record, request.app.state.data_dir, convention)
+    return Response(
+        body, media_type="application/x-netcdf",
+        headers=_attachment(run_id, f"{convention}.nc"),
+    )  # fmt: skip
+
+
 @router.websocket("/runs/{run_id}/stream")
-async def stream_run(ws: WebSocket, run_id: int) -> None:
+async def stream_run(ws: WebSocket, run_id: RunId) -> None:
     """Live frames of a run at ``?rate_hz=`` (default 10, at most 50); needs the token as
     ``?token=`` or ``Authorization: Bearer``. Refusals close with 4401 (token), 4404 (no such
     run) or 4422 (bad rate) and a reason; the end of the run closes with 1000."""

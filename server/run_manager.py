@@ -12,8 +12,10 @@ from __future__ import annotations
 
 import json
 import logging
+import queue
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -88,6 +90,8 @@ class RunControl:
         self.frame = FrameSlot()
         self.thread: threading.Thread | None = None
         self.telemetry: TelemetryRecorder | None = None  # the worker's only
+        # changes to the flying mission, applied by the worker between control updates
+        self.edits: queue.SimpleQueue[Callable[[MissionRunner], None]] = queue.SimpleQueue()
 
     @property
     def progress(self) -> float:
@@ -181,12 +185,18 @@ class _ControlledRunner(MissionRunner):
             self._anchor = (time.monotonic(), min(c.t, t))
         c.t = float(t)
         self._flush_due()
+        while not c.edits.empty():
+            c.edits.get()(self)
         cmd = super().__call__(t, x)
         if c.telemetry is not None and self.ctx.nav is not None:
             mode = self.setpoints[-1][1].mode if self.setpoints else None
             row = c.telemetry.sample(t, x, self.ctx.nav, mode, self.ctx.recharged_j)
             c.frame.put(row, len(c.events))
         return cmd
+
+
+def _request_surface(runner: MissionRunner) -> None:
+    runner.ctx.surface_requested = True
 
 
 class RunManager:
@@ -307,6 +317,11 @@ class RunManager:
         """A live run's control, for a stream to follow (None when it is not live)."""
         return self._live.get(run_id)
 
+    def controls(self) -> list[RunControl]:
+        """Every live run's control, oldest first (the 3D viewer poses them all)."""
+        with self._lock:
+            return sorted(self._live.values(), key=lambda c: c.run_id)
+
     def _control(self, record: RunRecord, action: str) -> RunControl:
         c = self._live.get(record.id)
         if c is None or c.finished:
@@ -316,6 +331,12 @@ class RunManager:
                 status_now=status,
             )  # fmt: skip
         return c
+
+    def request_surface(self, record: RunRecord) -> None:
+        """Surface at the next chance the mission gives (the top of a climb, or at once on a
+        propelled leg), hold for the surfacing triggers' GPS fix and comms, then go on."""
+        c = self._control(record, "surface")
+        c.edits.put(_request_surface)
 
     def pause(self, record: RunRecord) -> None:
         c = self._control(record, "be paused")

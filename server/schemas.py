@@ -8,7 +8,7 @@ their error paths are the same here as on the command line.
 from __future__ import annotations
 
 from datetime import datetime
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -83,6 +83,47 @@ class VehicleList(BaseModel):
 class VehicleUpdate(_In):
     revision: int = Field(ge=1, description="the revision this update replaces")
     vehicle: VehicleDocument
+
+
+# environments ---------------------------------------------------------------------------------
+EnvironmentName = Annotated[
+    str, Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+]
+
+
+class EnvironmentSummary(BaseModel):
+    name: str
+    kind: Literal["site", "stored"] = Field(description="a bundled synthetic site or stored")
+    description: str
+    source: str = ""
+    current: Literal["none", "uniform", "layered", "time-varying"]
+    has_bathymetry: bool
+    density_model: Literal["constant", "teos10"]
+
+
+class EnvironmentDetail(EnvironmentSummary):
+    environment: dict[str, Any] = Field(description="the environment document (sim_core schema)")
+    revision: int | None = None
+    created_at: datetime | None = None
+    updated_at: datetime | None = None
+
+
+class EnvironmentList(BaseModel):
+    environments: list[EnvironmentSummary]
+
+
+class EnvironmentCreate(_In):
+    name: EnvironmentName
+    description: str = Field(default="", max_length=2000)
+    environment: dict[str, Any] = Field(
+        default_factory=dict, description="water, currents, seabed (default: still TEOS-10 water)"
+    )
+
+
+class EnvironmentUpdate(_In):
+    revision: int = Field(ge=1, description="the revision this update replaces")
+    description: str = Field(default="", max_length=2000)
+    environment: dict[str, Any]
 
 
 class SteadyGlideRequest(_In):

@@ -27,7 +27,14 @@ from missions.formats import (
 )
 from missions.planner import check_fits, plan_mission
 from missions.schema import SCHEMA_ID, Mission
-from missions.validation import Issue, MissionError, ResolvedMission, parse_mission, resolve
+from missions.validation import (
+    EnvironmentLookup,
+    Issue,
+    MissionError,
+    ResolvedMission,
+    parse_mission,
+    resolve,
+)
 from sim_core import Environment, Vehicle
 from sim_core.errors import GlideStationError, SimulationError, VehicleError
 from sim_core.vehicle import read_vehicle_document
@@ -234,14 +241,15 @@ def _unknown_vehicle(name: str) -> MissionError:
     return MissionError([Issue("vehicle", name, reason)])
 
 
-def parse(doc: Any, custom: CustomLookup) -> Mission:
+def parse(doc: Any, custom: CustomLookup, environments: EnvironmentLookup | None = None) -> Mission:
     """A mission document checked against the schema and naming a vehicle the server has.
 
     Only vehicle names are taken, never paths: a document must not make the server read
-    files.
+    files. An environment given by name (a stored one from ``environments``, or a bundled
+    site) is copied into the mission, so a run does not change when that environment does.
     """
     try:
-        mission = parse_mission(doc)
+        mission = parse_mission(doc, environments)
         if mission.vehicle not in presets() and custom(mission.vehicle) is None:
             raise _unknown_vehicle(mission.vehicle)
     except MissionError as e:
@@ -271,11 +279,14 @@ def _resolve(
 
 
 def checked(
-    doc: Any, custom: CustomLookup, catalogue: VehicleCatalogue
+    doc: Any,
+    custom: CustomLookup,
+    catalogue: VehicleCatalogue,
+    environments: EnvironmentLookup | None = None,
 ) -> tuple[ResolvedMission, Any]:
     """The resolved mission and its plan once schema, vehicle, environment and predictions
     (battery, limits) all pass: 422 on any."""
-    mission = parse(doc, custom)
+    mission = parse(doc, custom, environments)
     try:
         resolved = _resolve(mission, custom, catalogue)
         plan = check_fits(resolved)
@@ -286,9 +297,14 @@ def checked(
     return resolved, plan
 
 
-def validate(doc: Any, custom: CustomLookup, catalogue: VehicleCatalogue) -> dict[str, Any]:
+def validate(
+    doc: Any,
+    custom: CustomLookup,
+    catalogue: VehicleCatalogue,
+    environments: EnvironmentLookup | None = None,
+) -> dict[str, Any]:
     """Schema, vehicle and environment, then the predictions (battery, limits): 422 on any."""
-    resolved, plan = checked(doc, custom, catalogue)
+    resolved, plan = checked(doc, custom, catalogue, environments)
     mission = resolved.mission
     return finite(
         {
@@ -305,9 +321,14 @@ def validate(doc: Any, custom: CustomLookup, catalogue: VehicleCatalogue) -> dic
     )
 
 
-def plan(doc: Any, custom: CustomLookup, catalogue: VehicleCatalogue) -> dict[str, Any]:
+def plan(
+    doc: Any,
+    custom: CustomLookup,
+    catalogue: VehicleCatalogue,
+    environments: EnvironmentLookup | None = None,
+) -> dict[str, Any]:
     """The planner's predictions; a mission that does not fit is a plan with its reasons."""
-    mission = parse(doc, custom)
+    mission = parse(doc, custom, environments)
     try:
         resolved = _resolve(mission, custom, catalogue)
     except MissionError as e:

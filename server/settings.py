@@ -11,6 +11,17 @@
 | ``GLIDESTATION_MAX_BODY_BYTES`` | 4 MiB |
 | ``GLIDESTATION_MAX_CONCURRENT_RUNS`` | 4 (queued, running or paused at once) |
 | ``GLIDESTATION_TELEMETRY_EVERY_S`` | 10: simulated seconds between stored telemetry samples |
+| ``GLIDESTATION_DASK_SCHEDULER`` | empty: a local Dask cluster; ``tcp://host:port``: use that one |
+| ``GLIDESTATION_DASK_WORKERS`` | the CPU count: worker processes of that local cluster |
+| ``GLIDESTATION_VIEWER`` | ``true``: the 3D viewer at ``/viewer/``; ``false``: off |
+| ``GLIDESTATION_VIEWER_PORT`` | 0 (any free one): the viewer's internal port on 127.0.0.1 |
+| ``GLIDESTATION_MAVLINK`` | ``true``: the MAVLink gateway (docs/mavlink.md); ``false``: off |
+| ``GLIDESTATION_MAVLINK_HOST`` | ``127.0.0.1``: the address the vehicles' UDP ports bind to |
+| ``GLIDESTATION_MAVLINK_BASE_PORT`` | 14560: the first vehicle's UDP port; then the next free |
+| ``GLIDESTATION_MAVLINK_SYSTEM_ID_START`` | 1: the first vehicle's MAVLink system id |
+| ``GLIDESTATION_MAVLINK_AUTOPILOT`` | ``ardupilot`` (ArduSub identity) or ``px4`` |
+| ``GLIDESTATION_MAVLINK_SIGNING`` | ``{}``: a JSON map of system id to signing passphrase |
+| ``GLIDESTATION_MAVLINK_SPEED`` | 1: speed of runs started over MAVLink: 1, 10, 100 or max |
 """
 
 from __future__ import annotations
@@ -20,6 +31,7 @@ import secrets
 import stat
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Annotated, Literal
 
 from pydantic import Field, SecretStr
 from pydantic_settings import BaseSettings, SettingsConfigDict
@@ -59,6 +71,22 @@ class Settings(BaseSettings):
     max_run_sim_s: float = Field(default=90 * 86400.0, gt=0)
     # the database keeps one sample per this much simulated time; the run's file keeps all
     telemetry_every_s: float = Field(default=10.0, gt=0)
+    # ensembles and sweeps: a Dask scheduler, or a local cluster of this many processes
+    dask_scheduler: str | None = Field(default=None, pattern=r"^(tcp|tls|inproc|ws|wss)://\S+$")
+    dask_workers: int | None = Field(default=None, ge=1, le=256)
+    # the 3D viewer (viser) listens on 127.0.0.1 only; the browser reaches it through /viewer/
+    viewer: bool = True
+    viewer_port: int = Field(default=0, ge=0, le=65535)
+    # the MAVLink gateway: one UDP endpoint per vehicle (docs/mavlink.md)
+    mavlink: bool = True
+    mavlink_host: str = "127.0.0.1"
+    mavlink_base_port: int = Field(default=14560, ge=1, le=65535)
+    mavlink_system_id_start: int = Field(default=1, ge=1, le=254)
+    mavlink_autopilot: Literal["ardupilot", "px4"] = "ardupilot"
+    mavlink_signing: dict[Annotated[int, Field(ge=1, le=254)], SecretStr] = Field(
+        default_factory=dict
+    )
+    mavlink_speed: str = Field(default="1", pattern=r"^(1|10|100|max)$")
 
     @property
     def resolved_database_url(self) -> str:

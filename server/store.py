@@ -1,4 +1,4 @@
-"""Reading and writing the stored missions, custom vehicles, runs and run telemetry.
+"""Reading and writing the stored missions, custom vehicles, environments, runs and telemetry.
 
 Updates are optimistic: an ``UPDATE ... WHERE revision = :given`` that changes no row means
 someone else wrote first, and the caller gets a 409 with the revision now stored.
@@ -7,13 +7,21 @@ someone else wrote first, and the caller gets a 409 with the revision now stored
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 from sqlalchemy import func, insert, select, update
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from .db.models import MissionRecord, RunRecord, TelemetryRecord, VehicleRecord, utcnow
+from .db.models import (
+    EnvironmentRecord,
+    MissionRecord,
+    RunRecord,
+    TelemetryRecord,
+    VehicleRecord,
+    utcnow,
+)
 from .problems import CONFLICT, NOT_FOUND, REVISION_CONFLICT, ApiProblem
 
 
@@ -34,7 +42,7 @@ def _revision_conflict(what: str, given: int, current: int) -> ApiProblem:
 
 def _update_revisioned(
     session: Session,
-    model: type[MissionRecord] | type[VehicleRecord],
+    model: type[MissionRecord] | type[VehicleRecord] | type[EnvironmentRecord],
     where: Any,
     revision: int,
     values: dict[str, Any],
@@ -101,50 +109,64 @@ def delete_mission(session: Session, mission_id: int) -> None:
     session.commit()
 
 
-# custom vehicles -----------------------------------------------------------------------------
-def find_vehicle(session: Session, name: str) -> VehicleRecord | None:
-    return session.scalar(select(VehicleRecord).where(VehicleRecord.name == name))
+# named documents: custom vehicles and stored environments ------------------------------------
+NamedRecord = VehicleRecord | EnvironmentRecord
+_WHAT = {VehicleRecord: "custom vehicle", EnvironmentRecord: "environment"}
 
 
-def get_vehicle(session: Session, name: str) -> VehicleRecord:
-    record = find_vehicle(session, name)
+def find_named(model: type[NamedRecord], session: Session, name: str) -> Any:
+    return session.scalar(select(model).where(model.name == name))
+
+
+def get_named(model: type[NamedRecord], session: Session, name: str) -> Any:
+    record = find_named(model, session, name)
     if record is None:
-        raise _not_found(f"custom vehicle {name!r}")
+        raise _not_found(f"{_WHAT[model]} {name!r}")
     return record
 
 
-def list_vehicle_records(session: Session) -> list[VehicleRecord]:
-    return list(session.scalars(select(VehicleRecord).order_by(VehicleRecord.name)).all())
+def list_named(model: type[NamedRecord], session: Session) -> list[Any]:
+    return list(session.scalars(select(model).order_by(model.name)).all())
 
 
-def create_vehicle(session: Session, name: str, document: dict[str, Any]) -> VehicleRecord:
-    record = VehicleRecord(name=name, document=document, revision=1)
+def create_named(
+    model: type[NamedRecord], session: Session, name: str, document: dict[str, Any]
+) -> Any:
+    record = model(name=name, document=document, revision=1)
     session.add(record)
     try:
         session.commit()
     except IntegrityError:  # the unique name, taken by a concurrent create
         session.rollback()
-        raise ApiProblem(409, f"a custom vehicle {name!r} exists", type_=CONFLICT) from None
+        raise ApiProblem(409, f"a {_WHAT[model]} {name!r} exists", type_=CONFLICT) from None
     return record
 
 
-def update_vehicle(
-    session: Session, name: str, revision: int, document: dict[str, Any]
-) -> VehicleRecord:
+def update_named(
+    model: type[NamedRecord], session: Session, name: str, revision: int, document: dict[str, Any]
+) -> Any:
     return _update_revisioned(
         session,
-        VehicleRecord,
-        VehicleRecord.name == name,
+        model,
+        model.name == name,
         revision,
         {"document": document},
-        lambda: get_vehicle(session, name),
-        f"custom vehicle {name!r}",
+        lambda: get_named(model, session, name),
+        f"{_WHAT[model]} {name!r}",
     )
 
 
-def delete_vehicle(session: Session, name: str) -> None:
-    session.delete(get_vehicle(session, name))
+def delete_named(model: type[NamedRecord], session: Session, name: str) -> None:
+    session.delete(get_named(model, session, name))
     session.commit()
+
+
+find_vehicle = partial(find_named, VehicleRecord)
+get_vehicle = partial(get_named, VehicleRecord)
+list_vehicle_records = partial(list_named, VehicleRecord)
+create_vehicle = partial(create_named, VehicleRecord)
+update_vehicle = partial(update_named, VehicleRecord)
+delete_vehicle = partial(delete_named, VehicleRecord)
 
 
 # runs ----------------------------------------------------------------------------------------

@@ -10,6 +10,7 @@ from .controls import Controls
 from .environment import ConstantDensity, CurrentField, Environment, Teos10Density
 from .errors import CommandError, GlideStationError, SimulationError, VehicleError
 from .simulation import InitialState, StopRun, simulate
+from .sites import load_site, site_document, site_summary, sites
 from .steady import (
     SteadyGlide,
     SteadyLevelFlight,
@@ -40,9 +41,13 @@ __all__ = [
     "Vehicle",
     "VehicleError",
     "list_vehicles",
+    "load_site",
     "load_vehicle",
     "parse_vehicle",
     "simulate",
+    "site_document",
+    "site_summary",
+    "sites",
     "steady_glide",
     "steady_level_flight",
     "steady_spiral",

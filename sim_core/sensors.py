@@ -13,12 +13,13 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+import gsw
 import numpy as np
 
 from .angles import wrap_angle
 from .core.environment import current
 from .core.quaternion import ned_to_body, to_euler
-from .environment import Environment
+from .environment import ConstantDensity, Environment
 from .errors import GlideStationError
 from .trajectory import Trajectory
 
@@ -247,6 +248,102 @@ class Gps(_Periodic):
     def reset(self) -> None:
         super().reset()
         self.surfaced_at_s = None
+        self.value = None
+
+
+@dataclass(frozen=True)
+class CtdSample:
+    """One CTD scan. Temperature, conductivity and salinity are None in water given only as a
+    constant density (no temperature/salinity profile to measure)."""
+
+    t_s: float
+    pressure_dbar: float  # gauge: zero at the surface
+    temperature_c: float | None  # in-situ, ITS-90
+    conductivity_spm: float | None  # S/m
+    practical_salinity: float | None  # PSS-78, from the measured C, T and p
+
+
+def water_at(env: Environment, depth_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """True gauge pressure (dbar), in-situ temperature (°C) and practical salinity of the
+    environment's water at each depth; temperature and salinity are NaN in constant-density water.
+
+    Pressure is the environment's hydrostatic table (what ``DepthSensor`` reads too); the
+    temperature and salinity profiles are the TEOS-10 density option's, linear in between and
+    held beyond the ends, as the density table interpolates them.
+    """
+    depth = np.asarray(depth_m, dtype=float)
+    z, _, p = env.density_table
+    # above the water the gauge reads atmospheric pressure: zero, not negative
+    pressure_dbar = np.interp(np.maximum(depth, 0.0), z, p) / 1e4
+    d = env.density
+    if isinstance(d, ConstantDensity):
+        nan = np.full(depth.shape, np.nan)
+        return pressure_dbar, nan, nan.copy()
+    temperature = np.interp(depth, d.depth_m, d.temperature_c)
+    salinity = np.interp(depth, d.depth_m, d.practical_salinity)
+    return pressure_dbar, temperature, salinity
+
+
+class Ctd(_Periodic):
+    """A pumped glider CTD: in-situ temperature, conductivity and pressure of the water at the
+    body origin, each with white noise, and practical salinity computed from those three
+    readings (TEOS-10 / gsw), so the noise propagates into salinity as it does on a real CTD.
+
+    Conductivity is what the environment's temperature and salinity give through gsw
+    (``C_from_SP``). The default noise is about a Sea-Bird glider CTD's stated accuracy.
+    """
+
+    def __init__(
+        self,
+        temperature_noise_std_c: float = 0.002,
+        conductivity_noise_std_spm: float = 0.0003,
+        pressure_noise_std_dbar: float = 0.05,
+        rate_hz: float = 1.0,
+    ) -> None:
+        super().__init__(rate_hz)
+        self.temperature_noise_std_c = _non_negative(
+            "temperature_noise_std_c", temperature_noise_std_c
+        )
+        self.conductivity_noise_std_spm = _non_negative(
+            "conductivity_noise_std_spm", conductivity_noise_std_spm
+        )
+        self.pressure_noise_std_dbar = _non_negative(
+            "pressure_noise_std_dbar", pressure_noise_std_dbar
+        )
+        self.value: CtdSample | None = None
+
+    def measure(
+        self, t: float, depth_m: float, env: Environment, rng: np.random.Generator
+    ) -> CtdSample:
+        p, temp, sp = (float(v[0]) for v in water_at(env, np.array([depth_m])))
+        # drawn in a fixed order (T, C, p) so a seed reproduces the scan
+        dt = _noise(rng, self.temperature_noise_std_c)
+        dc = _noise(rng, self.conductivity_noise_std_spm)
+        pressure = max(0.0, p + _noise(rng, self.pressure_noise_std_dbar))
+        if math.isnan(temp):
+            return CtdSample(t, pressure, None, None, None)
+        # gsw works in mS/cm; 1 S/m = 10 mS/cm
+        conductivity = float(gsw.C_from_SP(sp, temp, p)) / 10.0 + dc
+        temperature = temp + dt
+        salinity = float(gsw.SP_from_C(conductivity * 10.0, temperature, pressure))
+        return CtdSample(t, pressure, temperature, conductivity, salinity)
+
+    def update_at(
+        self, t: float, depth_m: float, env: Environment, rng: np.random.Generator
+    ) -> CtdSample | None:
+        """The scan at ``depth_m``, taken if one is due, else the one held."""
+        if self.due(t):
+            self.value = self.measure(t, depth_m, env, rng)
+            self.last_update_s = t
+        return self.value
+
+    def update(
+        self, t: float, x: np.ndarray, env: Environment, rng: np.random.Generator
+    ) -> CtdSample | None:
+        return self.update_at(t, float(x[2]), env, rng)
+
+    def reset(self) -> None:
+        super().reset()
         self.value = None
 
 
@@ -490,6 +587,7 @@ class Reading:
     altitude_m: float | None
     usbl: UsblFix | None  # only on the instant of a reply
     navigation: NavEstimate | None
+    ctd: CtdSample | None = None
 
 
 @dataclass
@@ -507,6 +605,7 @@ class SensorSuite:
     altimeter: Altimeter | None = field(default_factory=Altimeter)
     usbl: Usbl | None = None
     dead_reckoning: DeadReckoning | None = field(default_factory=DeadReckoning)
+    ctd: Ctd | None = None  # last in the read order: adding one leaves the others' noise as it was
 
     def __post_init__(self) -> None:
         if self.dead_reckoning is not None and self.ahrs is None:
@@ -517,7 +616,9 @@ class SensorSuite:
         """Back to the state just after construction: the generator re-seeded, sensors empty."""
         self.rng = np.random.default_rng(self.seed)
         self.last_read_s: float | None = None
-        for s in (self.depth, self.ahrs, self.gps, self.altimeter, self.usbl, self.dead_reckoning):
+        sensors = (self.depth, self.ahrs, self.gps, self.altimeter, self.usbl,
+                   self.dead_reckoning, self.ctd)  # fmt: skip
+        for s in sensors:
             if s is not None:
                 s.reset()
 
@@ -539,7 +640,8 @@ class SensorSuite:
             if self.dead_reckoning
             else None
         )
-        return Reading(t, depth, attitude, fix, altitude, usbl, nav)
+        ctd = self.ctd.update(t, x, env, rng) if self.ctd else None
+        return Reading(t, depth, attitude, fix, altitude, usbl, nav, ctd)
 
     def read_trajectory(self, traj: Trajectory, env: Environment) -> list[Reading]:
         """Readings at every recorded instant of a simulated run, in order."""

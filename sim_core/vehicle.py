@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -81,12 +82,24 @@ def list_vehicles() -> list[str]:
     return sorted(p.stem for p in PRESET_DIR.glob("*.yaml"))
 
 
-def _read_document(path: Path) -> Any:
+# libyaml when PyYAML has it: the pure-Python parser takes ~100 ms for a preset file
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+@lru_cache(maxsize=256)
+def _parsed_file(path: Path, mtime_ns: int, size: int) -> Any:
+    """A file's document, parsed once per version of the file (its mtime and size)."""
     text = path.read_text(encoding="utf-8")
     try:
-        return json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
+        return json.loads(text) if path.suffix == ".json" else yaml.load(text, _YAML_LOADER)
     except (yaml.YAMLError, json.JSONDecodeError) as e:
         raise VehicleError("(file)", path.name, f"not valid YAML/JSON: {e}", str(path)) from None
+
+
+def _read_document(path: Path) -> Any:
+    st = path.stat()
+    # a copy: callers merge and pop keys, the cached document stays as read
+    return copy.deepcopy(_parsed_file(path.resolve(), st.st_mtime_ns, st.st_size))
 
 
 def _merge(base: Any, override: Any) -> Any:

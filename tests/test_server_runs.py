@@ -87,6 +87,29 @@ def test_pause_resume_speed_and_stop(gs: GlideStation, http: httpx.Client) -> No
     assert_problem(speed, 409)
 
 
+def _requested_surfacings(gs: GlideStation, run_id: int) -> list[dict]:
+    return [e for e in gs.run_status(run_id)["events"]
+            if e["kind"] == "surfaced" and e["data"].get("reason") == "requested"]  # fmt: skip
+
+
+def test_surface_on_request_then_carry_on(gs: GlideStation, http: httpx.Client) -> None:
+    run_id = gs.start_run(_mission(gs, LONG), speed="max")["id"]
+    _wait_status(gs, run_id, "running")
+    asked = gs.surface_run(run_id)["sim_time_s"]
+    deadline = time.monotonic() + 60
+    while not (requested := _requested_surfacings(gs, run_id)):
+        assert time.monotonic() < deadline, gs.run_status(run_id)["events"][-5:]
+        time.sleep(0.2)
+    assert requested[0]["t_s"] >= asked
+    deadline = time.monotonic() + 60
+    while gs.run_status(run_id)["events"][-1]["kind"] in ("surfaced", "gps_fix"):
+        assert time.monotonic() < deadline
+        time.sleep(0.2)  # the mission carries on after the fix and comms
+    assert len(_requested_surfacings(gs, run_id)) == 1  # once per request
+    assert gs.stop_run(run_id)["status"] == "stopped"
+    assert_problem(http.post(f"/runs/{run_id}/surface", headers=auth()), 409)
+
+
 def test_bad_requests_are_problems(gs: GlideStation, http: httpx.Client) -> None:
     assert assert_problem(http.get("/runs/999999"), 404)["detail"] == "no run 999999"
     assert_problem(http.post("/runs/999999/pause", headers=auth()), 404)

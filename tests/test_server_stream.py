@@ -127,3 +127,12 @@ def test_unknown_run_refused(server: Server) -> None:
     with connect(_url(server, 999_999, token=TOKEN)) as ws:
         code, reason = _refusal(ws)
     assert code == 4404 and "999999" in reason
+
+
+def test_the_token_never_reaches_the_log(server: Server) -> None:
+    """Browsers put the token in the stream's URL: the server logs the URL without it."""
+    with connect(_url(server, 999_999, token=TOKEN)) as ws:
+        _refusal(ws)
+    log = server.log.read_text()
+    assert "/stream?token=***" in log or "&token=***" in log, log[-2000:]
+    assert TOKEN not in log

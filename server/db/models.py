@@ -12,6 +12,7 @@ from typing import Any
 
 from sqlalchemy import (
     JSON,
+    BigInteger,
     DateTime,
     Float,
     ForeignKey,
@@ -55,10 +56,8 @@ class Base(DeclarativeBase):
     pass
 
 
-class VehicleRecord(Base):
-    """A custom vehicle: a vehicle document in the schema of the preset files."""
-
-    __tablename__ = "vehicles"
+class _NamedDocument:
+    """A document stored under a unique name, revisioned like missions."""
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     name: Mapped[str] = mapped_column(String(100), unique=True)
@@ -66,6 +65,18 @@ class VehicleRecord(Base):
     revision: Mapped[int] = mapped_column(Integer, default=1)
     created_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)
     updated_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)
+
+
+class VehicleRecord(_NamedDocument, Base):
+    """A custom vehicle: a vehicle document in the schema of the preset files."""
+
+    __tablename__ = "vehicles"
+
+
+class EnvironmentRecord(_NamedDocument, Base):
+    """A stored environment: a name, a description and a ``sim_core`` environment document."""
+
+    __tablename__ = "environments"
 
 
 class MissionRecord(Base):
@@ -114,3 +125,65 @@ class TelemetryRecord(Base):
     run_id: Mapped[int] = mapped_column(Integer, ForeignKey("runs.id", ondelete="CASCADE"))
     t_s: Mapped[float] = mapped_column(Float)
     data: Mapped[dict[str, Any]] = mapped_column(Document)
+
+
+class EnsembleRecord(Base):
+    """A Monte-Carlo ensemble of a mission: the documents it flew, its progress, its result.
+
+    ``mission`` and ``vehicle`` are copies (the vehicle with ``extends`` resolved), so the
+    ensemble can be flown again as it was; ``summary`` is the aggregate once members finish.
+    """
+
+    __tablename__ = "ensembles"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    mission_id: Mapped[int | None] = mapped_column(Integer, index=True, nullable=True)
+    mission: Mapped[dict[str, Any]] = mapped_column(Document)
+    vehicle: Mapped[dict[str, Any]] = mapped_column(Document)
+    perturbations: Mapped[dict[str, Any]] = mapped_column(Document)
+    members: Mapped[int] = mapped_column(Integer)
+    seed: Mapped[int] = mapped_column(Integer)
+    status: Mapped[str] = mapped_column(String(20), index=True, default="queued")
+    done: Mapped[int] = mapped_column(Integer, default=0)
+    failed: Mapped[int] = mapped_column(Integer, default=0)
+    reason: Mapped[str] = mapped_column(Text, default="")
+    summary: Mapped[dict[str, Any] | None] = mapped_column(Document, nullable=True)
+    created_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)
+    started_at: Mapped[datetime | None] = mapped_column(UTCDateTime(), nullable=True)
+    finished_at: Mapped[datetime | None] = mapped_column(UTCDateTime(), nullable=True)
+
+
+class EnsembleMemberRecord(Base):
+    """One finished member of an ensemble (flown, or failed with its error)."""
+
+    __tablename__ = "ensemble_members"
+    __table_args__ = (Index("ix_ensemble_members_ensemble_index", "ensemble_id", "index",
+                            unique=True),)  # fmt: skip
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    ensemble_id: Mapped[int] = mapped_column(
+        Integer, ForeignKey("ensembles.id", ondelete="CASCADE")
+    )
+    index: Mapped[int] = mapped_column(Integer)
+    seed: Mapped[int] = mapped_column(BigInteger)
+    status: Mapped[str] = mapped_column(String(20))
+    result: Mapped[dict[str, Any]] = mapped_column(Document)
+
+
+class SweepRecord(Base):
+    """A parameter sweep: its spec (with the documents it names), progress and results."""
+
+    __tablename__ = "sweeps"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    name: Mapped[str] = mapped_column(String(200))
+    spec: Mapped[dict[str, Any]] = mapped_column(Document)
+    points: Mapped[int] = mapped_column(Integer)
+    status: Mapped[str] = mapped_column(String(20), index=True, default="queued")
+    done: Mapped[int] = mapped_column(Integer, default=0)
+    failed: Mapped[int] = mapped_column(Integer, default=0)
+    reason: Mapped[str] = mapped_column(Text, default="")
+    results: Mapped[list[Any]] = mapped_column(Document, default=list)
+    created_at: Mapped[datetime] = mapped_column(UTCDateTime(), default=utcnow)
+    started_at: Mapped[datetime | None] = mapped_column(UTCDateTime(), nullable=True)
+    finished_at: Mapped[datetime | None] = mapped_column(UTCDateTime(), nullable=True)

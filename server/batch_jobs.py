@@ -1,0 +1,211 @@
+"""Ensembles and sweeps of the service: persisted jobs whose tasks run on the Dask cluster.
+
+A job is a row (``ensembles`` or ``sweeps``) and a thread that submits its tasks and records
+each result as it finishes: a member row per ensemble member, the point list of a sweep. The
+row's ``done``/``failed`` counters are the progress; a task that raised is recorded as failed
+with its error and the job goes on. ``cancel`` drops the tasks not yet finished and keeps what
+has; an ensemble that ends (completed or cancelled) stores the aggregate of its members. Jobs a
+previous server left running are marked interrupted on start.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+from sqlalchemy import func, select, update
+from sqlalchemy.orm import Session
+
+from missions.ensemble import ERROR, aggregate
+
+from .batch_tasks import Work
+from .dask_cluster import ClusterHandle, TaskBatch
+from .db import Database
+from .db.models import EnsembleMemberRecord, EnsembleRecord, SweepRecord, utcnow
+from .problems import CONFLICT, NOT_FOUND, ApiProblem
+
+log = logging.getLogger("glidestation.batch")
+
+FINISHED = ("completed", "cancelled", "failed", "interrupted")
+SWEEP_FLUSH_S = 1.0  # a sweep's result list is written at most this often while it runs
+
+Model = type[EnsembleRecord] | type[SweepRecord]
+
+
+@dataclass
+class Job:
+    kind: str  # "ensemble" or "sweep"
+    id: int
+    stop_requested: threading.Event = field(default_factory=threading.Event)
+    end: tuple[str, str] = ("cancelled", "")  # status and reason once stopped
+    batch: TaskBatch | None = None
+    thread: threading.Thread | None = None
+
+
+class BatchJobs:
+    def __init__(self, db: Database, cluster: ClusterHandle) -> None:
+        self.db = db
+        self.cluster = cluster
+        self._jobs: dict[tuple[str, int], Job] = {}
+        self._lock = threading.Lock()
+
+    # lifecycle ---------------------------------------------------------------------------------
+    def recover(self) -> int:
+        """Mark the jobs a previous process left unfinished as interrupted."""
+        n = 0
+        with self.db.sessions.begin() as s:
+            for model in (EnsembleRecord, SweepRecord):
+                result = s.execute(
+                    update(model)
+                    .where(model.status.in_(("queued", "running")))
+                    .values(
+                        status="interrupted",
+                        reason="the server stopped during the job",
+                        finished_at=utcnow(),
+                    )
+                )
+                n += result.rowcount  # type: ignore[attr-defined]
+        return n
+
+    def shutdown(self, timeout_s: float = 10.0) -> None:
+        with self._lock:
+            jobs = list(self._jobs.values())
+        for job in jobs:
+            self._request_stop(job, "interrupted", "the server shut down during the job")
+        for job in jobs:
+            if job.thread is not None:
+                job.thread.join(timeout_s)
+        self.cluster.close()
+
+    # starting ----------------------------------------------------------------------------------
+    def start(self, kind: str, job_id: int, work: Work) -> None:
+        """Run ``work`` for the ``ensemble`` or ``sweep`` row ``job_id`` in its own thread."""
+        job = Job(kind, job_id)
+        job.thread = threading.Thread(
+            target=self._work, args=(job, work), name=f"{kind}-{job_id}", daemon=True
+        )
+        with self._lock:
+            self._jobs[(kind, job_id)] = job
+        job.thread.start()
+
+    def live(self, kind: str, job_id: int) -> bool:
+        with self._lock:
+            return (kind, job_id) in self._jobs
+
+    def cancel(self, kind: str, job_id: int, status: str) -> None:
+        """Stop a queued or running job (409 once it has finished)."""
+        with self._lock:
+            job = self._jobs.get((kind, job_id))
+        if job is None or status in FINISHED:
+            raise ApiProblem(409, f"{kind} {job_id} has finished ({status})", type_=CONFLICT)
+        self._request_stop(job, "cancelled", "cancelled on request")
+
+    @staticmethod
+    def _request_stop(job: Job, status: str, reason: str) -> None:
+        job.end = (status, reason)
+        job.stop_requested.set()
+        if job.batch is not None:
+            job.batch.cancel()
+
+    # the job's thread --------------------------------------------------------------------------
+    def _set(self, model: Model, job_id: int, **values: Any) -> None:
+        with self.db.sessions.begin() as s:
+            s.execute(update(model).where(model.id == job_id).values(**values))
+
+    def _work(self, job: Job, work: Work) -> None:
+        model: Model = EnsembleRecord if job.kind == "ensemble" else SweepRecord
+        results: list[dict[str, Any]] = []
+        status, reason = "completed", ""
+        try:
+            self._set(model, job.id, status="running", started_at=utcnow())
+            client = self.cluster.client()
+            if not job.stop_requested.is_set():
+                job.batch = TaskBatch(client, work, f"{job.kind}-{job.id}")
+                if job.stop_requested.is_set():  # stopped while submitting
+                    job.batch.cancel()
+                flushed = time.monotonic()
+                for _, record in job.batch.results():
+                    results.append(record)
+                    if job.kind == "ensemble":
+                        self._record_member(job.id, record)
+                    elif time.monotonic() - flushed > SWEEP_FLUSH_S:
+                        self._flush_sweep(job.id, results)
+                        flushed = time.monotonic()
+            if job.stop_requested.is_set():
+                status, reason = job.end
+        except Exception as e:  # the cluster went away, or the database did
+            log.exception("%s %d failed", job.kind, job.id)
+            status, reason = "failed", f"{type(e).__name__}: {e}"
+        finally:
+            try:
+                if job.kind == "ensemble":
+                    summary = aggregate(results) if results else None
+                    self._set(model, job.id, status=status, reason=reason, summary=summary,
+                              finished_at=utcnow())  # fmt: skip
+                else:
+                    self._flush_sweep(job.id, results)
+                    self._set(model, job.id, status=status, reason=reason, finished_at=utcnow())
+            finally:
+                with self._lock:
+                    self._jobs.pop((job.kind, job.id), None)
+
+    def _record_member(self, ensemble_id: int, member: dict[str, Any]) -> None:
+        failed = member["status"] == ERROR
+        with self.db.sessions.begin() as s:
+            s.add(EnsembleMemberRecord(ensemble_id=ensemble_id, index=member["index"],
+                                       seed=member["seed"], status=member["status"],
+                                       result=member))  # fmt: skip
+            s.execute(
+                update(EnsembleRecord).where(EnsembleRecord.id == ensemble_id)
+                .values(done=EnsembleRecord.done + 1,
+                        failed=EnsembleRecord.failed + (1 if failed else 0))
+            )  # fmt: skip
+
+    def _flush_sweep(self, sweep_id: int, results: list[dict[str, Any]]) -> None:
+        ordered = sorted(results, key=lambda r: r["index"])
+        failed = sum(1 for r in ordered if r["error"] is not None)
+        self._set(SweepRecord, sweep_id, results=ordered, done=len(ordered), failed=failed)
+
+
+# reading -----------------------------------------------------------------------------------------
+def get_ensemble(session: Session, ensemble_id: int) -> EnsembleRecord:
+    record = session.get(EnsembleRecord, ensemble_id)
+    if record is None:
+        raise ApiProblem(404, f"no ensemble {ensemble_id}", type_=NOT_FOUND)
+    session.refresh(record)  # the job's thread writes the row meanwhile
+    return record
+
+
+def get_sweep(session: Session, sweep_id: int) -> SweepRecord:
+    record = session.get(SweepRecord, sweep_id)
+    if record is None:
+        raise ApiProblem(404, f"no sweep {sweep_id}", type_=NOT_FOUND)
+    session.refresh(record)
+    return record
+
+
+def ensemble_members(
+    session: Session, ensemble_id: int, limit: int | None = None, offset: int = 0
+) -> tuple[list[dict[str, Any]], int]:
+    total = session.scalar(
+        select(func.count()).select_from(EnsembleMemberRecord)
+        .where(EnsembleMemberRecord.ensemble_id == ensemble_id)
+    )  # fmt: skip
+    q = (
+        select(EnsembleMemberRecord.result)
+        .where(EnsembleMemberRecord.ensemble_id == ensemble_id)
+        .order_by(EnsembleMemberRecord.index)
+        .offset(offset)
+    )
+    if limit is not None:
+        q = q.limit(limit)
+    return list(session.scalars(q)), int(total or 0)
+
+
+def list_page(session: Session, model: Model, limit: int, offset: int) -> tuple[list[Any], int]:
+    total = session.scalar(select(func.count()).select_from(model))
+    rows = session.scalars(select(model).order_by(model.id).limit(limit).offset(offset))
+    return list(rows), int(total or 0)
