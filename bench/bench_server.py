@@ -175,8 +175,10 @@ def main() -> None:
             )
             spread = f"one request per {args.interval_s:g} s each"
             for interval, how in ((None, "back to back"), (args.interval_s, spread)):
+                t0 = time.perf_counter()
                 res = asyncio.run(latency(url, runs[0], args.clients, args.requests, interval))
-                print(f" {how}:")
+                rate = args.clients * args.requests / (time.perf_counter() - t0)
+                print(f" {how}: {rate:.0f} requests/s served")
                 for key, ms in res.items():
                     p99 = statistics.quantiles(ms, n=100, method="inclusive")[98]
                     verdict = "met" if p99 <= TARGET_P99_MS else "MISSED"

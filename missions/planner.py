@@ -35,13 +35,14 @@ from typing import Any
 import numpy as np
 
 import sim_core
-from sim_core import Environment, SteadyGlide, Vehicle
+from sim_core import SteadyGlide
 from sim_core.core import layout as L
 from sim_core.core.environment import current as _current_ned
-from sim_core.errors import GlideStationError, SimulationError
+from sim_core.errors import GlideStationError
 from sim_core.steady import SteadyLevelFlight, steady_level_flight
 
 from .schema import Dock, Goto, Hover, Spiral, Surface, Yo, YoProfile
+from .steady_cache import SteadyCache, Unsolved
 from .validation import Issue, MissionError, ResolvedMission, load_mission, resolve
 
 DEPTH_EPS_M = 1e-6
@@ -64,10 +65,8 @@ _HOTEL, _ENGINE, _MASSES, _THRUST = (
 )  # fmt: skip
 
 
-class _Unplannable(Exception):  # noqa: N818 - a reason, reported in the plan
-    def __init__(self, reason: str) -> None:
-        super().__init__(reason)
-        self.reason = reason
+class _Unplannable(Unsolved):
+    """A reason the mission cannot be planned, reported in the plan."""
 
 
 class _NoWay(_Unplannable):
@@ -243,54 +242,6 @@ class Plan:
             "legs": [leg.as_dict() for leg in self.legs],
             "steady": {k: s.as_dict() for k, s in self.steady},
         }
-
-
-class SteadyCache:
-    """Steady solutions by vehicle, water and givens.
-
-    Each plan keeps one for itself; pass the same cache to successive plans (a route being
-    edited, the server replanning) to skip the root-finding altogether.
-    """
-
-    def __init__(self) -> None:
-        self._entries: dict[tuple, Any] = {}
-        self._still: dict[str, Environment] = {}
-        self._vehicles: dict[int, Vehicle] = {}  # keeps the ids in the keys unique
-        self.solves = 0
-        self.hits = 0
-
-    def clear(self) -> None:
-        self._entries.clear()
-        self._still.clear()
-        self._vehicles.clear()
-        self.solves = self.hits = 0
-
-    def still_water(self, env: Environment) -> tuple[str, Environment]:
-        """The environment's water without its current and seabed: steady states are flown
-        through the water, and the solver would read a current as over-ground velocity."""
-        key = env.density.model_dump_json() + f"|{env.gravity_mps2}"
-        if key not in self._still:
-            self._still[key] = Environment(density=env.density, gravity_mps2=env.gravity_mps2)
-        return key, self._still[key]
-
-    def get(self, vehicle: Vehicle, water: str, key: tuple, solve: Callable[[], Any]) -> Any:
-        k = (id(vehicle), water, *key)
-        self._vehicles[id(vehicle)] = vehicle
-        if k in self._entries:
-            self.hits += 1
-            found = self._entries[k]
-        else:
-            self.solves += 1
-            try:
-                found = solve()
-            except GlideStationError as e:
-                found = _Unplannable(e.message)
-            except SimulationError as e:
-                found = _Unplannable(e.reason)
-            self._entries[k] = found
-        if isinstance(found, _Unplannable):  # failures are cached too: one solve per question
-            raise _Unplannable(found.reason)
-        return found
 
 
 @dataclass(frozen=True)
@@ -471,13 +422,13 @@ class _Planner:
                         b.profile.dive_pitch_deg, b.profile.climb_pitch_deg,
                         b.profile.net_buoyancy_kg,
                     )  # fmt: skip
-                except _Unplannable:
+                except Unsolved:
                     break
         last = "no pitch held"
         for pitch in TRANSIT_PITCHES_DEG:
             try:
                 pair = self._pair(pitch, pitch, None)
-            except _Unplannable as e:
+            except Unsolved as e:
                 last = e.reason
                 continue
             self._warn(
@@ -703,7 +654,7 @@ class _Planner:
             return 0.0
         try:
             hn, he = self._heading(dn / R, de / R, correction, u_est, c)
-        except _Unplannable:
+        except Unsolved:
             return None
         d = math.atan2(he, hn) - math.atan2(de, dn)
         return (d + math.pi) % (2 * math.pi) - math.pi
@@ -922,7 +873,7 @@ class _Planner:
                 if self.m.surfacing.at_waypoints:
                     trig = self.m.surfacing
                     self._surface(trig.gps_fix_s + trig.comms_s)
-            except _Unplannable as e:
+            except Unsolved as e:
                 planned = False
                 notes.append(e.reason)
                 self._reason(f"behaviours[{i}].waypoints[{j}]: {e.reason}")
@@ -1043,7 +994,7 @@ class _Planner:
         if self.v.propulsion_thrusters() and speed > HOLD_CURRENT_MPS:
             try:  # holding station is level flight into the current at its speed
                 lf = self._level(speed, b.depth_m)
-            except _Unplannable as e:
+            except Unsolved as e:
                 self._warn(f"behaviours[{i}]: cannot hold station ({e.reason}); drifting")
             else:
                 self._set(x=lf.moving_mass_x_m)
@@ -1170,7 +1121,7 @@ class _Planner:
                     self._surface(b.gps_fix_s + b.comms_s)
                 else:
                     info = handlers[type(b)](i, b) or {}
-            except _Unplannable as e:
+            except Unsolved as e:
                 planned = False
                 notes.append(e.reason)
                 self._reason(f"behaviours[{i}] ({b.type}): {e.reason}")
@@ -1181,7 +1132,7 @@ class _Planner:
             try:
                 self._surface(0.0, final=True)
                 self._leg(-1, "recovery", None, start, None, True, [], {})
-            except _Unplannable as e:
+            except Unsolved as e:
                 self._reason(f"recovery: {e.reason}")
                 self._leg(-1, "recovery", None, start, None, False, [e.reason], {})
         return self._verdict()
@@ -1226,10 +1177,10 @@ def plan_mission(resolved: ResolvedMission, *, cache: SteadyCache | None = None)
     return _Planner(resolved, cache if cache is not None else SteadyCache()).run()
 
 
-def check_fits(resolved: ResolvedMission) -> Plan:
+def check_fits(resolved: ResolvedMission, *, cache: SteadyCache | None = None) -> Plan:
     """The plan, or a ``MissionError`` when the mission does not fit the battery or its limits
     (the validation step that needs the predictions)."""
-    plan = plan_mission(resolved)
+    plan = plan_mission(resolved, cache=cache)
     if not plan.fits:
         issues = []
         soc = round(plan.battery_min_j / plan.battery_capacity_j, 4)

@@ -19,10 +19,11 @@ from pydantic import ValidationError
 
 import sim_core
 from sim_core import Vehicle
-from sim_core.errors import GlideStationError, SimulationError, field_path, jsonable
+from sim_core.errors import GlideStationError, field_path, jsonable
 
 from .geodesy import LocalFrame
 from .schema import Dock, Goto, Hover, Mission, Point, Spiral, Yo, YoProfile
+from .steady_cache import SteadyCache, Unsolved
 
 
 @dataclass(frozen=True)
@@ -120,7 +121,7 @@ class ResolvedMission:
 
 
 def _glide_feasible(
-    vehicle: Vehicle, env: sim_core.Environment, profile: YoProfile, path: str
+    vehicle: Vehicle, env: sim_core.Environment, profile: YoProfile, path: str, steady: SteadyCache
 ) -> list[Issue]:
     """Can the vehicle hold the profile's pitches on its buoyancy? (steady-glide solver)"""
     issues = []
@@ -133,31 +134,36 @@ def _glide_feasible(
             )
         )
         return issues
+    water, still = steady.still_water(env)
     for name, pitch, sign in (
         ("dive_pitch_deg", profile.dive_pitch_deg, -1.0),
         ("climb_pitch_deg", profile.climb_pitch_deg, 1.0),
     ):
+        pitch_rad, buoyancy = sign * math.radians(pitch), sign * b
         try:
-            sim_core.steady_glide(
-                vehicle,
-                pitch_rad=sign * math.radians(pitch),
-                net_buoyancy_kg=sign * b,
-                environment=env,
-            )
-        except (GlideStationError, SimulationError) as e:
-            reason = e.message if isinstance(e, GlideStationError) else e.reason
+            steady.get(
+                vehicle, water, ("glide", pitch_rad, buoyancy),
+                lambda p=pitch_rad, nb=buoyancy: sim_core.steady_glide(
+                    vehicle, pitch_rad=p, net_buoyancy_kg=nb, environment=still
+                ),
+            )  # fmt: skip
+        except Unsolved as e:
             issues.append(
-                Issue(f"{path}.{name}", pitch, f"beyond what {vehicle.name} can hold: {reason}")
+                Issue(f"{path}.{name}", pitch, f"beyond what {vehicle.name} can hold: {e.reason}")
             )
     return issues
 
 
-def resolve(mission: Mission, vehicle: Vehicle | None = None) -> ResolvedMission:
+def resolve(
+    mission: Mission, vehicle: Vehicle | None = None, steady: SteadyCache | None = None
+) -> ResolvedMission:
     """Check the mission against its vehicle and environment; every problem is reported.
 
     ``vehicle`` flies instead of the one the mission names (a variant built from a document,
-    as ensembles and sweeps do).
+    as ensembles and sweeps do); ``steady`` keeps the steady glides it solves (see
+    ``SteadyCache``).
     """
+    steady = steady if steady is not None else SteadyCache()
     if vehicle is None:
         try:
             vehicle = sim_core.load_vehicle(mission.vehicle)
@@ -203,7 +209,7 @@ def resolve(mission: Mission, vehicle: Vehicle | None = None) -> ResolvedMission
         path = f"behaviours[{i}]"
         if isinstance(b, Yo | Goto) and b.profile is not None:
             check_depth(f"{path}.profile.bottom_depth_m", b.profile.bottom_depth_m)
-            issues.extend(_glide_feasible(vehicle, env, b.profile, f"{path}.profile"))
+            issues.extend(_glide_feasible(vehicle, env, b.profile, f"{path}.profile", steady))
         if isinstance(b, Goto):
             if b.leg_mode != "glide" and not propelled:
                 issues.append(

@@ -27,6 +27,7 @@ from missions.formats import (
 )
 from missions.planner import check_fits, plan_mission
 from missions.schema import SCHEMA_ID, Mission
+from missions.steady_cache import SteadyCache
 from missions.validation import (
     EnvironmentLookup,
     Issue,
@@ -54,6 +55,9 @@ MAX_VEHICLE_NAME = 100
 
 # a custom vehicle's document by name, or None: the routes look it up in the database
 CustomLookup = Callable[[str], Mapping[str, Any] | None]
+# steady states of every validation and plan the server makes: the planner page asks again on
+# each edit, and one mission's legs ask the same pitches over and over
+STEADY = SteadyCache()
 
 
 @cache
@@ -261,13 +265,13 @@ def _resolve(
     mission: Mission, custom: CustomLookup, catalogue: VehicleCatalogue
 ) -> ResolvedMission:
     if mission.vehicle in presets():
-        return resolve(mission)
+        return resolve(mission, steady=STEADY)
     doc = custom(mission.vehicle)
     if doc is None:
         raise _unknown_vehicle(mission.vehicle)
     with catalogue.file_for(doc) as path:
         try:
-            resolved = resolve(mission.model_copy(update={"vehicle": str(path)}))
+            resolved = resolve(mission.model_copy(update={"vehicle": str(path)}), steady=STEADY)
         except MissionError as e:
             issues = [
                 Issue(i.path, mission.vehicle, i.reason) if i.path == "vehicle" else i
@@ -289,7 +293,7 @@ def checked(
     mission = parse(doc, custom, environments)
     try:
         resolved = _resolve(mission, custom, catalogue)
-        plan = check_fits(resolved)
+        plan = check_fits(resolved, cache=STEADY)
     except MissionError as e:
         raise mission_problem(e) from None
     except VehicleError as e:  # a stored custom vehicle that a newer version rejects
@@ -335,7 +339,7 @@ def plan(
         raise mission_problem(e) from None
     except VehicleError as e:
         raise input_problem(e, "Invalid vehicle", INVALID_VEHICLE) from None
-    return finite(plan_mission(resolved).as_dict())
+    return finite(plan_mission(resolved, cache=STEADY).as_dict())
 
 
 EXPORT_TYPES = {

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import hashlib
 import json
 import math
 from collections.abc import Mapping
@@ -221,6 +222,11 @@ class Vehicle:
         self.name = spec.name
         self.dofs: list[Dof] = []
         self._pack()
+
+    @cached_property
+    def fingerprint(self) -> str:
+        """A digest of every parameter: equal for vehicles that fly the same (cache keys)."""
+        return hashlib.sha256(self.spec.model_dump_json().encode()).hexdigest()
 
     # packing ------------------------------------------------------------------------------
     def _pack(self) -> None:
