@@ -17,6 +17,7 @@ from mavlink_gcs import SHORT_ROUTE, open_vehicle
 from mavsdk import Autopilot
 from mavsdk.asyncio import ComponentType, Configuration, Mavsdk
 from mavsdk.asyncio.plugins.action import ActionAsync
+from mavsdk.asyncio.plugins.mission import MissionAsync, MissionItem, MissionPlan
 from mavsdk.asyncio.plugins.mission_raw import MissionRawAsync
 from mavsdk.asyncio.plugins.param import ParamAsync
 from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
@@ -101,3 +102,32 @@ def test_mavsdk_connects_uploads_starts_and_follows_to_the_end(
     assert mission["revision"] == 2  # the upload became a revision
     runs = http.get("/runs", params={"mission_id": v["mission_id"]}).json()["items"]
     assert [r["status"] for r in runs] in (["completed"], ["running"])
+
+
+async def _upload_with_mission_plugin(port: int, points: list[tuple[float, float]]) -> bool:
+    config = Configuration.create_with_component_type(ComponentType.GROUND_STATION)
+    async with Mavsdk(config) as sdk:
+        await sdk.add_any_connection(f"udpout://127.0.0.1:{port}")
+        system = await sdk.first_autopilot(timeout_s=10.0)
+        assert system is not None
+        items = [MissionItem(latitude_deg=lat, longitude_deg=lon, relative_altitude_m=-3.0,
+                             speed_m_s=1.0, is_fly_through=True, acceptance_radius_m=5.0)
+                 for lat, lon in points]  # fmt: skip
+        await MissionAsync(system).upload_mission(MissionPlan(items))
+        return True
+
+
+def test_mavsdk_mission_plugin_upload_becomes_a_revision(
+    server: Server, http: httpx.Client
+) -> None:
+    """The high-level Mission plugin writes each speed after its waypoint; the upload is a
+    propelled route at that speed."""
+    v = open_vehicle(http, SHORT_ROUTE)
+    points = [(43.7002, 10.3), (43.7002, 10.3003), (43.7, 10.3003)]
+    assert asyncio.run(asyncio.wait_for(_upload_with_mission_plugin(v["port"], points), 60))
+    mission = http.get(f"/missions/{v['mission_id']}").json()
+    legs = [b for b in mission["mission"]["behaviours"] if b["type"] == "goto"]
+    assert mission["revision"] == 2
+    assert [(b["leg_mode"], b["speed_mps"]) for b in legs] == [("propelled", 1.0)] * len(legs)
+    flown = [c for b in legs for w in b["waypoints"] for c in (w["lat_deg"], w["lon_deg"])]
+    assert flown == pytest.approx([c for p in points for c in p], abs=1e-7)

@@ -454,6 +454,29 @@ def test_dock_and_options_come_back_whole():
     assert not {31004, 31007, 31008, 31009, 31011} & set(commands)
 
 
+def test_speed_written_after_the_first_waypoint_sets_its_leg():
+    """MAVSDK's Mission plugin writes each leg's DO_CHANGE_SPEED after its waypoint."""
+
+    def wp(lat: float, lon: float) -> dict:
+        return {"type": "SimpleItem", "command": 16, "frame": 3, "autoContinue": True,
+                "params": [0, 0, 0, None, lat, lon, -5.0]}  # fmt: skip
+
+    def speed(v: float) -> dict:
+        return {"type": "SimpleItem", "command": 178, "frame": 2, "autoContinue": True,
+                "params": [0, v, -1, 0, 0, 0, 0]}  # fmt: skip
+
+    plan = plan_of(every_behaviour())
+    plan["mission"]["items"] = [wp(30.001, 122.0), speed(1.2), wp(30.002, 122.0), speed(0.8),
+                                wp(30.002, 122.001)]  # fmt: skip
+    m = mission_from_qgc_plan(plan, "zju-hybrid")
+    legs = [(b.leg_mode, b.speed_mps, len(b.waypoints)) for b in m.behaviours]
+    assert legs == [("propelled", 1.2, 1), ("propelled", 1.2, 1), ("propelled", 0.8, 1)]
+    plan["mission"]["items"][1]["params"][1] = -3.0  # a bad speed ahead is reported once
+    with pytest.raises(MissionError) as info:
+        mission_from_qgc_plan(plan, "zju-hybrid")
+    assert [i.path for i in info.value.issues].count("items[1].params[1]") == 1
+
+
 # ------------------------------------------------------------------ bad input
 
 

@@ -415,7 +415,9 @@ class _Reader:
         }
 
     def issue(self, i: int, slot: str, value: Any, reason: str) -> None:
-        self.issues.append(Issue(self.locate.item(i, slot), value, reason))
+        found = Issue(self.locate.item(i, slot), value, reason)
+        if found not in self.issues:  # an item read ahead is read again in its turn
+            self.issues.append(found)
 
     def unpack(self, i: int, item: Item, spec: Spec, into: _Built | None = None) -> _Built:
         b = into if into is not None else _Built({}, i)
@@ -535,6 +537,15 @@ class _Reader:
             return
         self.speed = (v, i)
 
+    def _speed_after(self, i: int) -> bool:
+        """Take the DO_CHANGE_SPEED right after a waypoint that has no leg settings before it:
+        MAVSDK's Mission plugin writes each leg's speed after its waypoint."""
+        ahead = self.items[i + 1] if i + 1 < len(self.items) else None
+        if ahead is None or ahead.command != Cmd.DO_CHANGE_SPEED:
+            return False
+        self._speed(i + 1, ahead)  # its own problems are reported once, as the item's
+        return self.speed is not None
+
     def _waypoint(self, i: int, item: Item) -> None:
         hold, radius, _, _, lat, lon, z = item.params
         if not (math.isnan(hold) or hold == 0):
@@ -548,7 +559,7 @@ class _Reader:
         if self.leg is not None:
             mode = self.leg.doc.get("leg_mode", "glide")
             leg_depth = self.leg.doc.get("depth_m")
-        elif self.speed is None and self.profile is None:
+        elif self.speed is None and self.profile is None and not self._speed_after(i):
             self.issue(
                 i,
                 "command",
