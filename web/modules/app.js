@@ -1,11 +1,14 @@
 // The planner page: wires the draft, the plan view, the editors, the prediction, the mission
-// list, import/export and the monitor together. Views follow the URL fragment:
-// #mission=<id> opens a stored mission, #run=<id> the monitor of a run.
+// list, import/export, ensembles, MAVLink endpoints and the monitor together. Views follow the URL
+// fragment: #mission=<id> opens a stored mission, #ensemble=<mission id>[&id=<ensemble id>] its
+// ensembles, #run=<id> the monitor of a run.
 
 import { ApiError, adoptFragmentToken, get, getToken, post, put, setToken, setUnauthorizedHandler } from "./api.js";
 import { behaviourChips, behaviourEditor } from "./behaviour_list.js";
 import { field, section } from "./fields.js";
+import { EnsemblePanel } from "./ensemble_panel.js";
 import { showIssues } from "./field_errors.js";
+import { MissionMavlink } from "./mavlink_endpoint.js";
 import { MissionDraft, newMissionDocument } from "./mission_store.js";
 import { MissionList } from "./mission_list.js";
 import { Monitor } from "./monitor.js";
@@ -24,6 +27,8 @@ const draft = new MissionDraft();
 const planView = new PlanView($("#plan"), draft);
 const prediction = new Prediction($("#prediction"), draft);
 const monitor = new Monitor($("#monitor"));
+const ensembles = new EnsemblePanel($("#ensemble"), draft, { save });
+new MissionMavlink($("#mavlink-menu"), draft);
 const sidebar = $("#sidebar");
 const vehicleBox = el("div", { class: "vehicle-box" });
 let vehicle = null;
@@ -260,7 +265,9 @@ async function exportAs(format) {
 function showView(name) {
   $("#planner").hidden = name !== "planner";
   $("#monitor").hidden = name !== "monitor";
+  $("#ensemble").hidden = name !== "ensemble";
   $("#show-planner").classList.toggle("active", name === "planner");
+  $("#show-ensemble").classList.toggle("active", name === "ensemble");
   $("#show-monitor").classList.toggle("active", name === "monitor");
   if (name === "planner") planView.resize();
 }
@@ -268,15 +275,25 @@ function showView(name) {
 let lastRun = null;
 async function route() {
   const params = new URLSearchParams(location.hash.slice(1));
+  for (const menu of document.querySelectorAll("details.menu")) menu.open = false;
   if (params.has("run")) {
     lastRun = Number(params.get("run"));
     $("#show-monitor").disabled = false;
     showView("monitor");
     planView.track = [];
+    ensembles.close();
     await monitor.open(lastRun);
     return;
   }
   monitor.close();
+  if (params.has("ensemble")) {
+    const missionId = Number(params.get("ensemble"));
+    showView("ensemble");
+    if (missionId && missionId !== draft.id) await openMission(missionId);
+    await ensembles.open(params.has("id") ? Number(params.get("id")) : null);
+    return;
+  }
+  ensembles.close();
   showView("planner");
   if (params.has("mission") && Number(params.get("mission")) !== draft.id) await openMission(Number(params.get("mission")));
 }
@@ -326,6 +343,15 @@ fill($("#export-items"), ...Object.entries(FORMATS).map(([fmt, f]) =>
 $("#token-button").addEventListener("click", () => askToken());
 $("#show-planner").addEventListener("click", () => {
   location.hash = draft.id ? `mission=${draft.id}` : "";
+  showView("planner"); // the fragment may not change: the ensemble view of an unsaved mission
+});
+$("#show-ensemble").addEventListener("click", () => {
+  if (draft.id) {
+    location.hash = `ensemble=${draft.id}`;
+    return;
+  }
+  showView("ensemble"); // a new mission: starting the ensemble saves it
+  ensembles.open();
 });
 $("#show-monitor").addEventListener("click", () => {
   if (lastRun) location.hash = `run=${lastRun}`;

@@ -1,7 +1,9 @@
 // The monitor of one run: the 3D viewer (served at /viewer/), live plots from the run's
-// WebSocket frames, the event log, progress, speed, pause/resume/stop and the downloads.
+// WebSocket frames, the event log, progress, speed, pause/resume/stop, the downloads and the
+// MAVLink vehicle that follows the run.
 
 import { ApiError, downloadFile, fileUrl, get, getToken, post, streamUrl } from "./api.js";
+import { RunMavlink } from "./mavlink_endpoint.js";
 import { RUN_CHARTS } from "./plots.js";
 import { distance, duration, el, energy, fill, percent, toast } from "./ui.js";
 
@@ -16,6 +18,7 @@ export class Monitor extends EventTarget {
     this.socket = null;
     this.run = null;
     this.drawQueued = false;
+    this.mavlink = new RunMavlink(root.querySelector("#run-mavlink"));
     fill(root.querySelector("#plots"), ...this.charts.map((c) => c.node));
     this.speed = root.querySelector("#run-speed");
     fill(this.speed, ...SPEEDS.map(([v, t]) => el("option", { value: v }, t)));
@@ -37,6 +40,7 @@ export class Monitor extends EventTarget {
     const viewer = this.root.querySelector("#viewer");
     viewer.src = `/viewer/?run=${id}&token=${encodeURIComponent(getToken())}`;
     this.setDownloads(id);
+    this.mavlink.follow(id);
     let run;
     try {
       run = await get(`/runs/${id}`);
@@ -56,6 +60,7 @@ export class Monitor extends EventTarget {
   }
 
   close() {
+    this.mavlink.stop();
     if (this.socket) {
       this.socket.onclose = null;
       this.socket.close();

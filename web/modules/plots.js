@@ -9,6 +9,22 @@ function niceStep(raw) {
   return [1, 2, 5, 10].map((k) => k * mag).find((s) => s >= raw);
 }
 
+/** The canvas sized to its box at the device's pixel ratio and cleared; null while hidden. */
+function blankCanvas(c) {
+  const dpr = window.devicePixelRatio || 1;
+  const w = c.clientWidth;
+  const h = c.clientHeight;
+  if (!w || !h) return null;
+  if (c.width !== Math.round(w * dpr)) c.width = Math.round(w * dpr);
+  if (c.height !== Math.round(h * dpr)) c.height = Math.round(h * dpr);
+  const g = c.getContext("2d");
+  g.setTransform(dpr, 0, 0, dpr, 0, 0);
+  g.fillStyle = "#fff";
+  g.fillRect(0, 0, w, h);
+  g.font = "10px system-ui, sans-serif";
+  return { g, w, h };
+}
+
 export class StripChart {
   /** `invert`: larger values lower (depth); `scale` turns the column's value into the shown one. */
   constructor({ title, unit, column, invert = false, scale = 1, colour = "#0b3d91", digits = 2 }) {
@@ -55,22 +71,13 @@ export class StripChart {
   }
 
   draw() {
-    const c = this.canvas;
-    const dpr = window.devicePixelRatio || 1;
-    const w = c.clientWidth;
-    const h = c.clientHeight;
-    if (!w || !h) return;
-    if (c.width !== Math.round(w * dpr)) c.width = Math.round(w * dpr);
-    if (c.height !== Math.round(h * dpr)) c.height = Math.round(h * dpr);
-    const g = c.getContext("2d");
-    g.setTransform(dpr, 0, 0, dpr, 0, 0);
-    g.fillStyle = "#fff";
-    g.fillRect(0, 0, w, h);
+    const paper = blankCanvas(this.canvas);
+    if (!paper) return;
+    const { g, w, h } = paper;
     const left = 44;
     const bottom = 16;
     const pw = w - left - 8;
     const ph = h - bottom - 6;
-    g.font = "10px system-ui, sans-serif";
     g.fillStyle = "#6b7785";
     if (this.v.length === 0) {
       g.fillText("waiting for frames…", left + 6, 6 + ph / 2);
@@ -121,3 +128,171 @@ export const RUN_CHARTS = () => [
   new StripChart({ title: "Speed", unit: "m/s", column: "speed_mps", colour: "#00897b", digits: 2 }),
   new StripChart({ title: "Battery", unit: "%", column: "battery_soc", scale: 100, colour: "#e08a00", digits: 2 }),
 ];
+
+/** A figure with a caption and a canvas that redraws when its box changes size. */
+function figure(title, unit, className, draw) {
+  const canvas = el("canvas", { class: "plot" });
+  const node = el("figure", { class: `chart ${className}` },
+    el("figcaption", {}, el("span", {}, title), el("span", { class: "muted" }, unit)), canvas);
+  new ResizeObserver(() => draw(canvas)).observe(canvas);
+  return { node, canvas };
+}
+
+/** Round-valued ticks covering [lo, hi], about `n` of them. */
+function ticks(lo, hi, n) {
+  const step = niceStep((hi - lo) / n);
+  const out = [];
+  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) out.push(v);
+  return out;
+}
+
+/** Labels along the bottom edge, each once: ticks closer than the format's resolution would
+ * repeat a label. */
+function bottomAxis(g, marks, x, format, { left, w, h }) {
+  g.fillStyle = "#6b7785";
+  let previous = null;
+  for (const v of marks) {
+    const text = format(v);
+    if (text === previous) continue;
+    previous = text;
+    const tw = g.measureText(text).width;
+    g.fillText(text, Math.min(w - tw - 2, Math.max(left, x(v) - tw / 2)), h - 4);
+  }
+}
+
+/** The distribution of one quantity over the members, with its 5th, 50th and 95th percentiles
+ * marked. `format` writes an axis value (in the unit of `values`). */
+export class Histogram {
+  constructor({ title, unit = "", values, stats, format = (v) => String(v), colour = "#0b3d91", integer = false }) {
+    Object.assign(this, { values: values.filter(Number.isFinite), stats, format, colour, integer });
+    const { node, canvas } = figure(title, unit, "histogram", () => this.draw());
+    Object.assign(this, { node, canvas });
+    node.dataset.plot = title;
+  }
+
+  bins() {
+    let lo = Math.min(...this.values);
+    let hi = Math.max(...this.values);
+    if (this.integer) [lo, hi] = [lo - 0.5, hi + 0.5];
+    // every member alike: a narrow band about the value, in its own scale
+    const half = Math.max(Math.abs(lo) * 0.02, 1e-6);
+    if (hi - lo < 1e-9) [lo, hi] = [lo - half, hi + half];
+    const n = this.integer ? Math.min(30, Math.round(hi - lo)) : Math.max(5, Math.min(24, Math.ceil(Math.sqrt(this.values.length) * 1.5)));
+    const width = (hi - lo) / n;
+    const counts = new Array(n).fill(0);
+    for (const v of this.values) counts[Math.min(n - 1, Math.floor((v - lo) / width))] += 1;
+    return { lo, hi, counts };
+  }
+
+  draw() {
+    const paper = blankCanvas(this.canvas);
+    if (!paper) return;
+    const { g, w, h } = paper;
+    const [left, bottom, top] = [34, 16, 8];
+    const pw = w - left - 10;
+    const ph = h - bottom - top;
+    g.fillStyle = "#6b7785";
+    if (!this.values.length) {
+      g.fillText("no members finished yet", left + 6, top + ph / 2);
+      return;
+    }
+    const { lo, hi, counts } = this.bins();
+    const most = Math.max(...counts);
+    const x = (v) => left + ((v - lo) / (hi - lo)) * pw;
+    const y = (c) => top + ph - (c / most) * ph;
+    g.strokeStyle = "#e6eaef";
+    for (const c of ticks(0, most, 3)) {
+      g.beginPath();
+      g.moveTo(left, Math.round(y(c)) + 0.5);
+      g.lineTo(left + pw, Math.round(y(c)) + 0.5);
+      g.stroke();
+      const text = c.toFixed(0);
+      g.fillText(text, left - 4 - g.measureText(text).width, y(c) + 3);
+    }
+    bottomAxis(g, ticks(lo, hi, 5), x, this.format, { left, w, h });
+    const bw = pw / counts.length;
+    g.fillStyle = this.colour;
+    g.globalAlpha = 0.75;
+    counts.forEach((c, i) => c && g.fillRect(left + i * bw + 1, y(c), Math.max(1, bw - 2), top + ph - y(c)));
+    g.globalAlpha = 1;
+    // the percentiles the numbers quote, so plot and numbers read together
+    for (const [key, dash] of [["p5", [3, 3]], ["p50", []], ["p95", [3, 3]]]) {
+      const v = this.stats?.[key];
+      if (!Number.isFinite(v)) continue;
+      g.strokeStyle = "#e08a00";
+      g.lineWidth = key === "p50" ? 2 : 1;
+      g.setLineDash(dash);
+      g.beginPath();
+      g.moveTo(Math.round(x(v)) + 0.5, top);
+      g.lineTo(Math.round(x(v)) + 0.5, top + ph);
+      g.stroke();
+    }
+    g.setLineDash([]);
+    g.lineWidth = 1;
+  }
+}
+
+/** One row per waypoint: the 5–95 % range of its arrival time as a line, 25–75 % as a box,
+ * the median as a tick. `rows`: [{label, p5, p25, p50, p75, p95}]. */
+export class PercentileChart {
+  constructor({ title, unit = "", rows, format = (v) => String(v) }) {
+    Object.assign(this, { rows, format });
+    const { node, canvas } = figure(title, unit, "percentiles", () => this.draw());
+    Object.assign(this, { node, canvas });
+    node.dataset.plot = title;
+    canvas.style.height = `${Math.max(60, 26 + rows.length * 22)}px`;
+  }
+
+  draw() {
+    const paper = blankCanvas(this.canvas);
+    if (!paper) return;
+    const { g, w, h } = paper;
+    const [left, bottom, top] = [44, 16, 6];
+    const pw = w - left - 12;
+    const rows = this.rows.filter((r) => Number.isFinite(r.p50));
+    g.fillStyle = "#6b7785";
+    if (!rows.length) {
+      g.fillText("no member reached a waypoint yet", left + 6, h / 2);
+      return;
+    }
+    let lo = Math.min(...rows.map((r) => r.p5));
+    let hi = Math.max(...rows.map((r) => r.p95));
+    if (hi - lo < 1e-9) [lo, hi] = [lo - 1, hi + 1];
+    const pad = (hi - lo) * 0.05;
+    [lo, hi] = [Math.max(0, lo - pad), hi + pad];
+    const x = (v) => left + ((v - lo) / (hi - lo)) * pw;
+    const rh = (h - bottom - top) / this.rows.length;
+    g.strokeStyle = "#e6eaef";
+    const marks = ticks(lo, hi, 5);
+    for (const v of marks) {
+      g.beginPath();
+      g.moveTo(Math.round(x(v)) + 0.5, top);
+      g.lineTo(Math.round(x(v)) + 0.5, h - bottom);
+      g.stroke();
+    }
+    bottomAxis(g, marks, x, this.format, { left, w, h });
+    this.rows.forEach((r, i) => {
+      const cy = top + (i + 0.5) * rh;
+      g.fillStyle = "#6b7785";
+      g.fillText(r.label, 4, cy + 3);
+      if (!Number.isFinite(r.p50)) return;
+      g.strokeStyle = "#0b3d91";
+      g.lineWidth = 1.5;
+      g.beginPath();
+      g.moveTo(x(r.p5), cy);
+      g.lineTo(x(r.p95), cy);
+      g.stroke();
+      g.fillStyle = "#e7eef9";
+      const bh = Math.min(12, rh * 0.6);
+      g.fillRect(x(r.p25), cy - bh / 2, Math.max(2, x(r.p75) - x(r.p25)), bh);
+      g.strokeRect(x(r.p25), cy - bh / 2, Math.max(2, x(r.p75) - x(r.p25)), bh);
+      g.strokeStyle = "#e08a00";
+      g.lineWidth = 2;
+      g.beginPath();
+      g.moveTo(x(r.p50), cy - bh / 2 - 2);
+      g.lineTo(x(r.p50), cy + bh / 2 + 2);
+      g.stroke();
+    });
+    g.lineWidth = 1;
+  }
+}
