@@ -205,6 +205,14 @@ def ensemble_members(
     return list(session.scalars(q)), int(total or 0)
 
 
+def ensemble_summary(session: Session, record: EnsembleRecord) -> dict[str, Any]:
+    """The stored aggregate, or while the ensemble runs the aggregate of the members so far."""
+    if record.summary is not None:
+        return record.summary
+    members, _ = ensemble_members(session, record.id)
+    return aggregate(members)
+
+
 def list_page(session: Session, model: Model, limit: int, offset: int) -> tuple[list[Any], int]:
     total = session.scalar(select(func.count()).select_from(model))
     rows = session.scalars(select(model).order_by(model.id).limit(limit).offset(offset))

@@ -17,7 +17,7 @@ from fastapi import APIRouter, FastAPI, Query, Request, Response
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 from sqlalchemy.orm import Session
 
-from missions.ensemble import aggregate, members_csv
+from missions.ensemble import members_csv
 from missions.perturbation import Perturbations
 from missions.sweep import SweepError, parse_sweep, prepare, rows_csv
 from missions.sweep_plot import plot_sweep
@@ -27,6 +27,7 @@ from . import services, store
 from .batch_jobs import (
     BatchJobs,
     ensemble_members,
+    ensemble_summary,
     get_ensemble,
     get_sweep,
     list_page,
@@ -174,21 +175,13 @@ def get_ensemble_status(session: Db, ensemble_id: RowId) -> EnsembleOut:
     return _ensemble_out(get_ensemble(session, ensemble_id))
 
 
-def _summary(session: Session, record: EnsembleRecord) -> dict[str, Any]:
-    """The stored aggregate, or while the ensemble runs the aggregate of the members so far."""
-    if record.summary is not None:
-        return record.summary
-    members, _ = ensemble_members(session, record.id)
-    return aggregate(members)
-
-
 @router.get("/ensembles/{ensemble_id}/results", dependencies=READ, tags=["ensembles"])
 def get_ensemble_results(session: Db, ensemble_id: RowId) -> dict:
     """Distributions over the members finished so far: arrival per waypoint, duration, energy,
     dives, abort rate and reasons, docking, and the track corridors (over time, per leg)."""
     record = get_ensemble(session, ensemble_id)
     return {"ensemble": _ensemble_out(record).model_dump(mode="json"),
-            "summary": services.finite(_summary(session, record))}  # fmt: skip
+            "summary": services.finite(ensemble_summary(session, record))}  # fmt: skip
 
 
 @router.get("/ensembles/{ensemble_id}/members", dependencies=READ, tags=["ensembles"])
@@ -227,7 +220,7 @@ def download_ensemble_netcdf(request: Request, session: Db, ensemble_id: RowId) 
 
     record = get_ensemble(session, ensemble_id)
     members, _ = ensemble_members(session, ensemble_id)
-    summary = {**_summary(session, record), "mission": record.mission.get("name"),
+    summary = {**ensemble_summary(session, record), "mission": record.mission.get("name"),
                "seed": record.seed}  # fmt: skip
     scratch = request.app.state.data_dir / "scratch"
     scratch.mkdir(mode=0o700, parents=True, exist_ok=True)

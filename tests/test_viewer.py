@@ -354,10 +354,26 @@ def test_viewer_files_are_relayed_with_cookies(server) -> None:
 
 def _messages(raw: bytes) -> list[dict]:
     """The scene messages in one of viser's server → client frames: two sizes, then
-    zstd-compressed msgpack (binary buffers follow, unread here)."""
+    zstd-compressed msgpack, then the binary buffers (each 8-byte aligned) that its
+    ``{"__binary_index", "dtype"}`` placeholders stand for, put back as flat arrays."""
     compressed = int.from_bytes(raw[8:16], "little")
-    inner = zstandard.ZstdDecompressor().decompress(raw[16 : 16 + compressed])
-    return msgspec.msgpack.decode(inner)["messages"]
+    inner = msgspec.msgpack.decode(
+        zstandard.ZstdDecompressor().decompress(raw[16 : 16 + compressed])
+    )
+    buffers, offset = [], 16 + compressed
+    for length in inner.get("binaryBufferLengths", ()):
+        offset += (8 - offset % 8) % 8
+        buffers.append(raw[offset : offset + length])
+        offset += length
+
+    def resolved(value):
+        if isinstance(value, dict) and "__binary_index" in value and "dtype" in value:
+            return np.frombuffer(buffers[value["__binary_index"]], dtype=value["dtype"])
+        if isinstance(value, dict):
+            return {k: resolved(v) for k, v in value.items()}
+        return value
+
+    return [resolved(m) for m in inner["messages"]]
 
 
 class ViserClient:
@@ -377,6 +393,16 @@ class ViserClient:
                 if found(m):
                     return m
         raise AssertionError("no such message")
+
+    def report_camera(self) -> None:
+        """Send a camera pose, as a browser does once its canvas is up: viser counts a client
+        as connected (and builds its panel) from its first camera message."""
+        self.ws.send(msgspec.msgpack.encode({
+            "type": "ViewerCameraMessage", "wxyz": [1.0, 0.0, 0.0, 0.0],
+            "position": [-120.0, -120.0, 80.0], "fov": 1.0, "near": 0.1, "far": 50_000.0,
+            "image_height": 800, "image_width": 1280, "look_at": [0.0, 0.0, -10.0],
+            "up_direction": [0.0, 0.0, 1.0],
+        }))  # fmt: skip
 
     def drag(self, gizmo: str, to_scene: tuple[float, float, float]) -> None:
         """Drag a transform gizmo as viser's client does: start, move, end."""

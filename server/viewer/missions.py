@@ -26,7 +26,7 @@ class RunMission:
     plan: Plan
 
 
-def _custom(session: Session) -> services.CustomLookup:
+def custom_vehicles(session: Session) -> services.CustomLookup:
     def lookup(name: str) -> dict[str, Any] | None:
         record = store.find_vehicle(session, name)
         return None if record is None else record.document
@@ -38,7 +38,7 @@ def load(db: Database, catalogue: services.VehicleCatalogue, run_id: int) -> Run
     """The mission a run flies (its own copy), resolved and planned."""
     with db.sessions() as session:
         record = store.get_run(session, run_id)
-        resolved, plan = services.checked(record.mission, _custom(session), catalogue)
+        resolved, plan = services.checked(record.mission, custom_vehicles(session), catalogue)
         return RunMission(run_id, record.mission_id, record.mission_revision, resolved, plan)
 
 
@@ -66,7 +66,7 @@ def move_waypoint(
             point["lat_deg"], point["lon_deg"] = current.resolved.frame.to_geodetic(north_m, east_m)
         else:
             point["north_m"], point["east_m"] = north_m, east_m
-        lookup = _custom(session)
+        lookup = custom_vehicles(session)
         document = services.mission_document(services.parse(doc, lookup))
         updated = store.update_mission(session, current.mission_id, current.revision, document)
         revision = updated.revision

@@ -1,7 +1,8 @@
 """The browser's only way to the viewer: viser's client files and its WebSocket, relayed from
 the public port under ``/viewer/``, both behind the API token.
 
-``GET /viewer/?token=…&run=…`` keeps the token (and the run to show) in cookies scoped to
+``GET /viewer/?token=…&run=…&ensemble=…`` keeps the token (and the run and the ensemble to
+show) in cookies scoped to
 ``/viewer`` and redirects to the same address without the token, so it stays out of the
 address bar and the history. viser's page opens its socket at the page's own URL without the
 query, so the cookie is what carries the token to ``/viewer`` (the socket). The cookies are
@@ -29,6 +30,9 @@ from ..stream import UNAUTHORIZED as CLOSE_UNAUTHORIZED
 PREFIX = "/viewer"
 TOKEN_COOKIE = "glidestation_token"
 RUN_COOKIE = "glidestation_viewer_run"
+ENSEMBLE_COOKIE = "glidestation_viewer_ensemble"
+# what the page may ask the viewer to show first: query key → its cookie
+SHOWN = {"run": RUN_COOKIE, "ensemble": ENSEMBLE_COOKIE}
 CLOSE_VIEWER_OFF = 4404
 # what viser's HTTP answers carry that the relay passes on
 PASSED_HEADERS = ("content-type", "content-encoding", "content-length")
@@ -74,8 +78,11 @@ async def viewer_file(request: Request, path: str) -> Response:
         out: Response = RedirectResponse(f"{request.url.path}?{rest}" if rest else request.url.path,
                                          status_code=303)  # fmt: skip
         _remember(out, request, TOKEN_COOKIE, query["token"])
-        if query.get("run", "").isdigit():
-            _remember(out, request, RUN_COOKIE, query["run"])
+        for key, cookie in SHOWN.items():  # what this opening asks for, not a past one's
+            if query.get(key, "").isdigit():
+                _remember(out, request, cookie, query[key])
+            else:
+                out.delete_cookie(cookie, path=PREFIX)
         return out
     headers = {"Accept-Encoding": request.headers.get("accept-encoding", "identity")}
     url = f"http://127.0.0.1:{port}/{path}"
@@ -91,8 +98,9 @@ async def viewer_file(request: Request, path: str) -> Response:
         headers={k: v for k, v in upstream.headers.items() if k.lower() in PASSED_HEADERS},
     )  # fmt: skip
     out.headers["Cache-Control"] = "no-store"
-    if query.get("run", "").isdigit():
-        _remember(out, request, RUN_COOKIE, query["run"])
+    for key, cookie in SHOWN.items():
+        if query.get(key, "").isdigit():
+            _remember(out, request, cookie, query[key])
     return out
 
 
@@ -118,8 +126,9 @@ async def viewer_socket(ws: WebSocket) -> None:
     if port is None:
         await ws.close(CLOSE_VIEWER_OFF, "the 3D viewer is off")
         return
-    run = ws.query_params.get("run") or ws.cookies.get(RUN_COOKIE, "")
-    query = urlencode({"run": run}) if run.isdigit() else ""
+    shown = {key: ws.query_params.get(key) or ws.cookies.get(cookie, "")
+             for key, cookie in SHOWN.items()}  # fmt: skip
+    query = urlencode({k: v for k, v in shown.items() if v.isdigit()})
     url = f"ws://127.0.0.1:{port}/?{query}"
     try:
         async with websockets.connect(

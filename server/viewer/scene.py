@@ -51,7 +51,7 @@ def _axis_angle_wxyz(axis: np.ndarray, angle: float) -> np.ndarray:
     return np.array([math.cos(angle / 2), *(math.sin(angle / 2) * a)])
 
 
-def _leg_points(plan: Plan, behaviours: Sequence[Any] = ()) -> np.ndarray:
+def planned_points(plan: Plan, behaviours: Sequence[Any] = ()) -> np.ndarray:
     """The planned track as NED points: each leg from its start to its end, as a sawtooth
     between the yo-yo's top and bottom where the leg glides in yos."""
     pts: list[tuple[float, float, float]] = []
@@ -85,10 +85,10 @@ def _thinned(segments: np.ndarray, step_m: float) -> np.ndarray:
         if np.linalg.norm(points[i] - points[keep[-1]]) >= step_m:
             keep.append(i)
     keep.append(len(points) - 1)
-    return _polyline_segments(points[keep])
+    return polyline_segments(points[keep])
 
 
-def _polyline_segments(points_scene: np.ndarray) -> np.ndarray:
+def polyline_segments(points_scene: np.ndarray) -> np.ndarray:
     """Consecutive points as (N−1, 2, 3) segments."""
     return np.stack([points_scene[:-1], points_scene[1:]], axis=1)
 
@@ -97,7 +97,7 @@ def area_of(resolved: ResolvedMission, plan: Plan) -> tuple[float, float, float,
     """(north min, north max, east min, east max) of the mission with a margin."""
     ne = [resolved.start_ne, *(p for wps in resolved.waypoints.values() for p in wps),
           *resolved.stations.values()]  # fmt: skip
-    track = _leg_points(plan)
+    track = planned_points(plan)
     n = [p[0] for p in ne] + list(track[:, 0])
     e = [p[1] for p in ne] + list(track[:, 1])
     margin = max(50.0, 0.15 * max(max(n) - min(n), max(e) - min(e)))
@@ -260,10 +260,10 @@ class RunScene:
     # the plan: track, waypoints, yo-yo band --------------------------------------------------
     def show_plan(self, plan: Plan) -> None:
         """Draw (or redraw, after an edit) the predicted track and the yo-yo depth band."""
-        track = _leg_points(plan, self.resolved.mission.behaviours)
+        track = planned_points(plan, self.resolved.mission.behaviours)
         if len(track) >= 2:
             self.server.scene.add_line_segments(
-                f"{self.root}/plan/track", _polyline_segments(frames.ned_to_scene(track)), TRACK,
+                f"{self.root}/plan/track", polyline_segments(frames.ned_to_scene(track)), TRACK,
                 thickness=3.0, thickness_units="screen",
             )  # fmt: skip
         self._yo_band(plan)
@@ -399,7 +399,7 @@ class RunScene:
         if not self._trail_pending or self._trail_last is None:
             return
         pts = np.vstack([self._trail_last, *self._trail_pending])
-        self._add_chunk(0, _polyline_segments(pts))
+        self._add_chunk(0, polyline_segments(pts))
         self._trail_last, self._trail_pending = pts[-1], []
         self._trail_opened = time.monotonic()
         self._merge_chunks()

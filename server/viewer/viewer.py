@@ -4,7 +4,9 @@ One loop thread reads each live run's newest frame (``RunControl.frame``, the sl
 WebSocket stream reads too, so the viewer never holds a run up) and poses its vehicle; the
 browser reaches viser only through the relay on the public port (``relay.py``). Each browser
 gets its own panel: run picker, play/pause/speed, follow camera, live plots, event
-notifications. Waypoints are draggable; a finished drag stores a new mission revision.
+notifications, and an ensemble picker that shows an ensemble's probability corridor in that
+browser's scene (refreshed by a slower watcher thread as members arrive, never by the loop).
+Waypoints are draggable; a finished drag stores a new mission revision.
 """
 
 from __future__ import annotations
@@ -29,9 +31,12 @@ from missions.geodesy import LocalFrame
 from .. import store
 from ..db import Database
 from ..problems import ApiProblem
+from ..routes import ROW_ID_MAX
 from ..run_manager import RunControl, RunManager
 from ..services import VehicleCatalogue
-from . import frames
+from . import ensembles, frames
+from .corridor import CorridorScene
+from .ensembles import EnsembleCorridor, EnsembleEntry
 from .missions import RunMission, load, move_waypoint
 from .scene import WAYPOINT, RunScene, configure_world
 from .vehicle_models import vehicle_model
@@ -40,6 +45,8 @@ log = logging.getLogger("glidestation.viewer")
 
 PLOT_EVERY_S = 1.0  # plots are redrawn at this period (each redraw sends the window)
 PLOT_WINDOW = 300  # samples kept per run for the plots
+ENSEMBLE_POLL_S = 1.0  # the ensemble list and the progress of the shown ones, this often
+NO_ENSEMBLE = "(none)"
 MAX_SCENES = 8  # finished runs stay on show until this many runs are in the scene
 CAMERA_NEAR_M, CAMERA_FAR_M = 0.1, 50_000.0
 FOLLOW_SETTLE_S = 1.5  # the follow camera's first offset is re-sent this long
@@ -74,19 +81,22 @@ class RunView:
     handles: list[Any] = field(default_factory=list)  # the waypoint gizmos
 
 
-def _requested_run(server: viser.ViserServer, client_id: int) -> int | None:
-    """The ``run`` the relay put in the query of this client's connection.
+def _requested(server: viser.ViserServer, client_id: int, key: str) -> int | None:
+    """The ``run`` or ``ensemble`` the relay put in the query of this client's connection.
 
     viser keeps the raw connection of each client (pinned viser ``<1.2``); the relay copies the
-    browser's ``?run=`` there because the browser's own socket URL carries no query.
+    browser's ``?run=`` and ``?ensemble=`` there because the browser's own socket URL carries
+    no query.
     """
     connections = getattr(server._websock_server, "_live_connections", {})
     conn = connections.get(client_id)
     request = getattr(conn, "request", None)
     if request is None:
         return None
-    values = parse_qs(urlsplit(request.path).query).get("run", [])
-    return int(values[0]) if values and values[0].isdigit() else None
+    values = parse_qs(urlsplit(request.path).query).get(key, [])
+    if not values or not values[0].isdigit() or int(values[0]) > ROW_ID_MAX:
+        return None  # not an id any table could hold
+    return int(values[0])
 
 
 class Viewer:
@@ -107,7 +117,11 @@ class Viewer:
         self.views: dict[int, RunView] = {}
         self.panels: dict[int, ClientPanel] = {}
         self._unshowable: set[int] = set()
-        self.reference: LocalFrame | None = None  # the scene's (0, 0): the first run's origin
+        self.reference: LocalFrame | None = None  # the scene's (0, 0): the first mission's origin
+        self.ensembles: list[EnsembleEntry] = []  # the picker's, newest first
+        self.corridors: dict[int, EnsembleCorridor] = {}  # built once per change, shared
+        self._ensemble_names: dict[int, str] = {}
+        self._unshowable_ensembles: set[int] = set()  # logged once, not rebuilt every poll
         self._lock = threading.RLock()  # views and panels: the loop and viser's callbacks
         self._stop = threading.Event()
         with contextlib.redirect_stdout(io.StringIO()):  # viser prints its own address banner
@@ -124,6 +138,9 @@ class Viewer:
         self.server.on_client_disconnect(self._disconnected)
         self._thread = threading.Thread(target=self._loop, name="viewer", daemon=True)
         self._thread.start()
+        self._watcher = threading.Thread(target=self._watch_ensembles, name="viewer-ensembles",
+                                         daemon=True)  # fmt: skip
+        self._watcher.start()
         log.info("3D viewer on 127.0.0.1:%d (relayed at /viewer/)", self.port)
 
     @property
@@ -133,7 +150,16 @@ class Viewer:
     def stop(self) -> None:
         self._stop.set()
         self._thread.join(5.0)
+        self._watcher.join(5.0)
         self.server.stop()
+
+    def offset_of(self, frame: LocalFrame) -> tuple[float, float]:
+        """Where a mission's origin is in the scene (the first mission shown is its (0, 0)),
+        so runs and ensembles of one area stand where they are to each other."""
+        with self._lock:
+            if self.reference is None:
+                self.reference = frame
+            return self.reference.to_local(frame.lat_deg, frame.lon_deg)
 
     # runs in the scene -----------------------------------------------------------------------
     def _add(self, run_id: int, live: bool) -> RunView | None:
@@ -142,10 +168,7 @@ class Viewer:
         try:
             mission = load(self.db, self.catalogue, run_id)
             model = vehicle_model(mission.resolved.vehicle)
-            origin = mission.resolved.mission.origin
-            if self.reference is None:  # the first run's origin is the scene's origin
-                self.reference = mission.resolved.frame
-            offset = self.reference.to_local(origin.lat_deg, origin.lon_deg)
+            offset = self.offset_of(mission.resolved.frame)
             scene = RunScene(self.server, run_id, mission.resolved, mission.plan, model, offset)
         except Exception as e:  # shown once in the log, not retried every frame
             self._unshowable.add(run_id)
@@ -247,12 +270,16 @@ class Viewer:
 
     # clients ---------------------------------------------------------------------------------
     def _connected(self, client: viser.ClientHandle) -> None:
-        wanted = _requested_run(self.server, client.client_id)
+        wanted = _requested(self.server, client.client_id, "run")
+        ensemble = _requested(self.server, client.client_id, "ensemble")
+        corridor = self.corridor(ensemble) if ensemble is not None else None
         with self._lock:
             if wanted is not None:
                 self.view(wanted)
             panel = ClientPanel(self, client, wanted)
             self.panels[client.client_id] = panel
+            if ensemble is not None:
+                panel.show_ensemble(ensemble, corridor, frame_camera=wanted is None)
 
     def _disconnected(self, client: viser.ClientHandle) -> None:
         with self._lock:
@@ -261,6 +288,73 @@ class Viewer:
     def run_ids(self) -> list[int]:
         with self._lock:
             return sorted(self.views)
+
+    # ensembles -------------------------------------------------------------------------------
+    def corridor(self, ensemble_id: int) -> EnsembleCorridor | None:
+        """The ensemble's corridor as last built (built now if it is not yet); None if there
+        is no such ensemble."""
+        with self._lock:
+            found = self.corridors.get(ensemble_id)
+        return found if found is not None else self._build(ensemble_id)
+
+    def _build(self, ensemble_id: int) -> EnsembleCorridor | None:
+        if ensemble_id in self._unshowable_ensembles:
+            return None
+        try:
+            built = ensembles.load(self.db, self.catalogue, ensemble_id)
+        except ApiProblem:  # no such ensemble
+            return None
+        except Exception as e:  # a summary the geometry cannot read: logged, not fatal
+            self._unshowable_ensembles.add(ensemble_id)
+            log.warning("ensemble %d cannot be shown in the viewer: %s: %s", ensemble_id,
+                        type(e).__name__, e)  # fmt: skip
+            return None
+        with self._lock:
+            self.corridors[ensemble_id] = built
+            self._ensemble_names[ensemble_id] = built.name
+        return built
+
+    def ensemble_label(self, ensemble_id: int) -> str:
+        name = self._ensemble_names.get(ensemble_id)
+        return f"ensemble {ensemble_id} · {name}" if name else f"ensemble {ensemble_id}"
+
+    def _watch_ensembles(self) -> None:
+        """The picker's list and the shown corridors, refreshed off the pose loop: a corridor
+        is built again only when its ensemble's members or status changed."""
+        while not self._stop.wait(ENSEMBLE_POLL_S):
+            try:
+                self._refresh_ensembles()
+            except Exception:  # the viewer carries on; the next poll tries again
+                log.exception("viewer ensemble refresh failed")
+
+    def _refresh_ensembles(self) -> None:
+        listed = ensembles.entries(self.db)
+        unnamed = [e.id for e in listed if e.id not in self._ensemble_names]
+        if unnamed:
+            self._ensemble_names.update(ensembles.names(self.db, unnamed))
+        with self._lock:
+            shown = {p.ensemble_id for p in self.panels.values() if p.ensemble_id is not None}
+            list_changed = listed != self.ensembles
+            self.ensembles = listed
+            for gone in set(self.corridors) - shown:  # rebuilt when picked again
+                del self.corridors[gone]
+        by_id = {e.id: e for e in listed}
+        for ensemble_id in shown - self._unshowable_ensembles:
+            now = by_id.get(ensemble_id) or ensembles.entry(self.db, ensemble_id)
+            built = self.corridors.get(ensemble_id)
+            if now is None or (built is not None and built.entry.version == now.version):
+                continue
+            corridor = self._build(ensemble_id)
+            if corridor is None:
+                continue
+            with self._lock:
+                for panel in self.panels.values():
+                    if panel.ensemble_id == ensemble_id:
+                        panel.corridor_changed(corridor)
+        if list_changed:
+            with self._lock:
+                for panel in self.panels.values():
+                    panel.ensembles_changed()
 
     # the loop --------------------------------------------------------------------------------
     def _loop(self) -> None:
@@ -333,6 +427,13 @@ class ClientPanel:
         gui = client.gui
         self.picker = gui.add_dropdown("Run", self._options(ids), initial_value=self._label())
         self.status = gui.add_markdown("")
+        self.ensemble_id: int | None = None  # whose corridor this browser shows
+        self._corridor: CorridorScene | None = None
+        self._syncing = False  # the panel is setting the ensemble picker itself
+        with gui.add_folder("Ensemble"):
+            self.ensemble_picker = gui.add_dropdown("Corridor", self._ensemble_options(),
+                                                    initial_value=NO_ENSEMBLE)  # fmt: skip
+            self.ensemble_status = gui.add_markdown("")
         with gui.add_folder("Playback"):
             self.pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE)
             self.resume = gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY)
@@ -350,6 +451,7 @@ class ClientPanel:
                     title=label, aspect=2.0, scales={"x": {"time": False}},
                 )  # fmt: skip
         self.picker.on_update(lambda _: self._picked())
+        self.ensemble_picker.on_update(lambda _: self._ensemble_picked())
         self.pause.on_click(lambda _: self._control("pause"))
         self.resume.on_click(lambda _: self._control("resume"))
         self.speed.on_update(lambda _: self._control("speed"))
@@ -398,14 +500,22 @@ class ClientPanel:
             view.scene.set_model_scale(float(self.scale.value))
 
     def _overview(self) -> None:
-        """The whole mission area from above its south-west corner; following stops."""
+        """The whole mission area (of the run, or else of the ensemble shown) from above its
+        south-west corner; following stops."""
         view = self.viewer.views.get(self.run_id) if self.run_id is not None else None
-        if view is None:
-            return
+        if view is not None:
+            self._look_over(view.scene.offset, view.scene.area, view.mission.resolved.max_depth_m)
+        elif self._corridor is not None and self.ensemble_id is not None:
+            corridor = self.viewer.corridors.get(self.ensemble_id)
+            if corridor is not None:
+                self._look_over(self._corridor.offset, corridor.area, corridor.max_depth_m)
+
+    def _look_over(
+        self, offset: np.ndarray, area: tuple[float, float, float, float], depth: float
+    ) -> None:
         self.follow.value = False
-        n0, n1, e0, e1 = view.scene.area
-        depth = view.mission.resolved.max_depth_m
-        centre = view.scene.offset + frames.position((n0 + n1) / 2, (e0 + e1) / 2, depth / 2)
+        n0, n1, e0, e1 = area
+        centre = offset + frames.position((n0 + n1) / 2, (e0 + e1) / 2, depth / 2)
         size = max(n1 - n0, e1 - e0)
         cam = self.client.camera
         with self.client.atomic():
@@ -479,3 +589,79 @@ class ClientPanel:
             return
         for key, handle in self.plots.items():
             handle.data = (t, np.array([r[key] for r in rows], dtype=float))
+
+    # the ensemble corridor -------------------------------------------------------------------
+    def _ensemble_options(self) -> list[str]:
+        ids = [e.id for e in self.viewer.ensembles]
+        if self.ensemble_id is not None and self.ensemble_id not in ids:
+            ids.insert(0, self.ensemble_id)  # asked for by the page before it has members
+        return [NO_ENSEMBLE, *(self.viewer.ensemble_label(i) for i in ids)]
+
+    def _ensemble_value(self) -> str:
+        if self.ensemble_id is None:
+            return NO_ENSEMBLE
+        return self.viewer.ensemble_label(self.ensemble_id)
+
+    def ensembles_changed(self) -> None:
+        options, value = self._ensemble_options(), self._ensemble_value()
+        # viser calls the picker's callback on these assignments too (and resets a value its
+        # new options lack to the first): not a pick
+        self._syncing = True
+        try:
+            if list(self.ensemble_picker.options) != options:
+                self.ensemble_picker.options = options
+            if self.ensemble_picker.value != value:
+                self.ensemble_picker.value = value
+        finally:
+            self._syncing = False
+
+    def _ensemble_picked(self) -> None:
+        value = self.ensemble_picker.value
+        if self._syncing or value == self._ensemble_value():
+            return  # the picker following the panel, or the same one again
+        wanted = int(value.split()[1]) if value.startswith("ensemble ") else None
+        corridor = self.viewer.corridor(wanted) if wanted is not None else None
+        with self.viewer._lock:
+            self.show_ensemble(wanted, corridor, frame_camera=True)
+
+    def show_ensemble(
+        self, ensemble_id: int | None, corridor: EnsembleCorridor | None, frame_camera: bool
+    ) -> None:
+        """Show this ensemble's corridor in this browser (or none), the camera over it."""
+        if self._corridor is not None:
+            self._corridor.remove()
+            self._corridor = None
+        self.ensemble_id = ensemble_id
+        if corridor is not None:
+            self._place(corridor)
+            if frame_camera:
+                self._look_over(self._corridor.offset, corridor.area, corridor.max_depth_m)
+        self._describe(corridor)
+        self.ensembles_changed()
+
+    def corridor_changed(self, corridor: EnsembleCorridor) -> None:
+        """Members arrived or the ensemble ended: the corridor drawn again."""
+        if self._corridor is None:
+            self._place(corridor)
+        else:
+            self._corridor.show(corridor.geometry)
+        self._describe(corridor)
+
+    def _place(self, corridor: EnsembleCorridor) -> None:
+        offset = self.viewer.offset_of(corridor.frame)
+        self._corridor = CorridorScene(self.client.scene, corridor.entry.id, offset,
+                                       corridor.track_ned)  # fmt: skip
+        self._corridor.show(corridor.geometry)
+
+    def _describe(self, corridor: EnsembleCorridor | None) -> None:
+        if self.ensemble_id is None:
+            self.ensemble_status.content = ""
+        elif corridor is None:
+            self.ensemble_status.content = f"no ensemble {self.ensemble_id}"
+        else:
+            e = corridor.entry
+            bands = ", ".join(f"{lo}–{hi}" for lo, hi in corridor.geometry.pairs) or "none yet"
+            self.ensemble_status.content = (
+                f"**ensemble {e.id}** · {corridor.name} · {e.status} · {e.done}/{e.members} "
+                f"members · corridor of {corridor.flown} flown ({bands}; the line is p50)"
+            )
