@@ -36,7 +36,8 @@ from .batch_tasks import ensemble_work, sweep_work
 from .dask_cluster import ClusterHandle
 from .db.models import EnsembleRecord, SweepRecord
 from .problems import NOT_FOUND, ApiProblem, input_problem
-from .routes import API_PREFIX, READ, ROW_ID_MAX, WRITE, Db, Offset, RowId, _catalogue, _custom
+from .routes import API_PREFIX, READ, WRITE, Db, Offset, RowId, _catalogue, _custom
+from .schemas import ROW_ID_MAX
 from .settings import Settings
 
 MAX_MEMBERS = 10_000

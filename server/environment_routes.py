@@ -23,6 +23,7 @@ from .db.models import EnvironmentRecord
 from .problems import CONFLICT, INVALID, ApiProblem, input_problem, issue
 from .routes import API_PREFIX, READ, WRITE, Db, raw_body
 from .schemas import (
+    ROW_ID_MAX,
     EnvironmentCreate,
     EnvironmentDetail,
     EnvironmentList,
@@ -156,7 +157,9 @@ def delete_environment(session: Db, name: str) -> Response:
     return Response(status_code=204)
 
 
-Revision = Annotated[int, Query(ge=1, description="the revision this upload replaces")]
+Revision = Annotated[
+    int, Query(ge=1, le=ROW_ID_MAX, description="the revision this upload replaces")
+]
 OriginLat = Annotated[
     float | None, Query(ge=-90, le=90, description="places a lat/lon grid: origin latitude")
 ]

@@ -29,6 +29,7 @@ from .db.models import EnvironmentRecord, MissionRecord, RunRecord
 from .problems import CONFLICT, INVALID_VEHICLE, NOT_FOUND, UNAUTHORIZED, ApiProblem, issue
 from .run_manager import RunManager, run_fields
 from .schemas import (
+    ROW_ID_MAX,
     ExportFormat,
     Health,
     MissionDocument,
@@ -94,7 +95,6 @@ async def raw_body(request: Request) -> bytes:
 
 
 Db = Annotated[Session, Depends(db_session)]
-ROW_ID_MAX = 2**63 - 1  # the databases' integer keys; larger ids are refused, not overflowed
 RowId = Annotated[int, Path(ge=1, le=ROW_ID_MAX)]
 MissionId = RunId = RowId
 Offset = Annotated[int, Query(ge=0, le=ROW_ID_MAX)]

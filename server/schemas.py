@@ -12,6 +12,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+# integer keys and revisions on SQLite and PostgreSQL alike; larger ones are refused, not overflowed
+ROW_ID_MAX = 2**31 - 1
 MissionDocument = dict[str, Any]
 VehicleDocument = dict[str, Any]
 ExportFormat = Literal["qgc-plan", "wpl", "json"]
@@ -81,7 +83,7 @@ class VehicleList(BaseModel):
 
 
 class VehicleUpdate(_In):
-    revision: int = Field(ge=1, description="the revision this update replaces")
+    revision: int = Field(ge=1, le=ROW_ID_MAX, description="the revision this update replaces")
     vehicle: VehicleDocument
 
 
@@ -121,7 +123,7 @@ class EnvironmentCreate(_In):
 
 
 class EnvironmentUpdate(_In):
-    revision: int = Field(ge=1, description="the revision this update replaces")
+    revision: int = Field(ge=1, le=ROW_ID_MAX, description="the revision this update replaces")
     description: str = Field(default="", max_length=2000)
     environment: dict[str, Any]
 
@@ -194,7 +196,7 @@ class MissionPage(BaseModel):
 
 
 class MissionUpdate(_In):
-    revision: int = Field(ge=1, description="the revision this update replaces")
+    revision: int = Field(ge=1, le=ROW_ID_MAX, description="the revision this update replaces")
     mission: MissionDocument
 
 

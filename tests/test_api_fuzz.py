@@ -1,9 +1,9 @@
 """Schemathesis against the service's own OpenAPI document: no 5xx and no hang.
 
-Two passes over every operation, with the token: one with whatever ids the generator makes up,
-one with the ids of a mission, a finished run and a custom vehicle that exist, so that the
-generated bodies and queries reach the code behind the 404s. The number of examples per
-operation is bounded so the test stays within a couple of minutes.
+Two passes over every operation, with the token, on SQLite and on PostgreSQL: one with
+whatever ids the generator makes up, one with the ids of a mission, a finished run and a custom
+vehicle that exist, so that the generated bodies and queries reach the code behind the 404s.
+The number of examples per operation is bounded so the test stays within a couple of minutes.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from server_harness import TOKEN, Server, example
+from server_harness import TOKEN, Databases, Server, example
 
 from server.client import GlideStation
 
@@ -25,8 +25,10 @@ SHORT = "hsug_pool"  # 86 simulated seconds: runs the fuzzer starts end quickly
 
 
 @pytest.fixture(scope="module")
-def fuzzed(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Server, dict[str, int]]]:
-    s = Server(tmp_path_factory.mktemp("fuzz") / "data")
+def fuzzed(
+    tmp_path_factory: pytest.TempPathFactory, databases: Databases
+) -> Iterator[tuple[Server, dict[str, int]]]:
+    s = Server(tmp_path_factory.mktemp("fuzz") / "data", database_url=databases.url())
     s.extra_env["GLIDESTATION_MAX_CONCURRENT_RUNS"] = "2"
     s.start()
     with s.client() as gs:

@@ -10,7 +10,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from .. import store
 from ..problems import NOT_FOUND, ApiProblem
-from ..routes import API_PREFIX, READ, WRITE, Db
+from ..routes import API_PREFIX, READ, WRITE, Db, RunId
+from ..schemas import ROW_ID_MAX
 from .gateway import Gateway
 from .tlog import tlog_path
 
@@ -20,7 +21,7 @@ router = APIRouter(prefix=API_PREFIX)
 class VehicleOpen(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    mission_id: int = Field(ge=1)
+    mission_id: int = Field(ge=1, le=ROW_ID_MAX)
     port: Annotated[int | None, Field(ge=1, le=65535)] = None
     system_id: Annotated[int | None, Field(ge=1, le=254)] = None
     autopilot: Literal["ardupilot", "px4"] | None = None
@@ -95,7 +96,7 @@ def close_mavlink_vehicle(request: Request, system_id: int) -> Response:
     "/runs/{run_id}/tlog", dependencies=READ, tags=["mavlink"],
     responses={200: {"content": {"application/octet-stream": {}}}},
 )  # fmt: skip
-def download_tlog(request: Request, session: Db, run_id: int) -> FileResponse:
+def download_tlog(request: Request, session: Db, run_id: RunId) -> FileResponse:
     """The MAVLink packets of the run's vehicle while it flew, as a ``.tlog``."""
     store.get_run(session, run_id)
     path = tlog_path(request.app.state.data_dir, run_id)
