@@ -63,7 +63,9 @@ def step(t, x, u, dt, vp, ep, k, work, mpos, mvel, macc):
     return OK
 
 
-@njit(cache=True)
+# nogil: a run's physics between control updates leaves the interpreter to other threads
+# (the server's requests, streams and other runs)
+@njit(cache=True, nogil=True)
 def integrate(
     t0, x, u, dt, n_steps, record_every, step0, vp, ep, k, work, mpos, mvel, macc, out_t, out_x
 ):
