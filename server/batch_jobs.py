@@ -137,8 +137,11 @@ class BatchJobs:
             if job.stop_requested.is_set():
                 status, reason = job.end
         except Exception as e:  # the cluster went away, or the database did
-            log.exception("%s %d failed", job.kind, job.id)
-            status, reason = "failed", f"{type(e).__name__}: {e}"
+            if job.stop_requested.is_set():  # the cancelled tasks' own error: a stop, not a fault
+                status, reason = job.end
+            else:
+                log.exception("%s %d failed", job.kind, job.id)
+                status, reason = "failed", f"{type(e).__name__}: {e}"
         finally:
             try:
                 if job.kind == "ensemble":

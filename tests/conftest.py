@@ -1,7 +1,8 @@
 """Shared fixtures: preset vehicles and still, constant-density water."""
 
 import pytest
-from postgres_harness import postgres  # noqa: F401 - the service tests' fixtures
+from browser_harness import browser  # noqa: F401 - the service tests' fixtures
+from postgres_harness import postgres  # noqa: F401
 from server_harness import databases, gs, http, server  # noqa: F401
 
 import sim_core

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 import viser
 import zstandard
+from browser_harness import ARTIFACTS
 from fastapi.testclient import TestClient
 from server_harness import TOKEN, Server, auth, example
 from websockets.exceptions import ConnectionClosed
@@ -30,11 +31,6 @@ from server.viewer.scene import TRAIL_CHUNK_POINTS, TRAIL_MERGE, RunScene, confi
 from server.viewer.vehicle_models import vehicle_model
 from sim_core import list_vehicles, load_vehicle
 
-ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
-CHROMIUM_ARGS = [
-    "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-    "--disable-component-update", "--no-first-run",
-]  # fmt: skip
 VISER_PROTOCOL = f"viser-v{viser.__version__}"
 
 
@@ -222,15 +218,6 @@ def _start_run(server: Server, doc: dict, speed: int) -> int:
 
 def _stop_run(server: Server, run_id: int) -> None:
     httpx.post(f"{server.url}/api/v1/runs/{run_id}/stop", headers=auth(), timeout=30)
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[object]:
-    sync_api = pytest.importorskip("playwright.sync_api")
-    with sync_api.sync_playwright() as p:
-        b = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
-        yield b
-        b.close()
 
 
 class Watch:

@@ -13,9 +13,10 @@ import httpx
 import numpy as np
 import pytest
 import viser
+from browser_harness import ARTIFACTS
 from server_harness import TOKEN, Server, auth
 from test_ensemble import SHORT
-from test_viewer import ARTIFACTS, CHROMIUM_ARGS, ViserClient
+from test_viewer import ViserClient
 
 from missions.planner import plan_mission
 from missions.validation import parse_mission, resolve
@@ -254,15 +255,6 @@ def test_corridor_refreshes_while_members_arrive(server, http) -> None:
     assert counts[0] < 16 and counts[-1] == 16 and counts == sorted(counts)
     assert drawn >= 2  # drawn while running, and again as members arrived
     assert _wait_finished(http, ensemble_id)["status"] == "completed"
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[object]:
-    sync_api = pytest.importorskip("playwright.sync_api")
-    with sync_api.sync_playwright() as p:
-        b = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
-        yield b
-        b.close()
 
 
 @pytest.mark.timeout(90)

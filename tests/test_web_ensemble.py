@@ -8,14 +8,14 @@ import time
 import httpx
 import pytest
 import test_web_planner as planner
+from browser_harness import ARTIFACTS
 from mavlink_gcs import Gcs
 from playwright.sync_api import Page, expect
 from server_harness import Server, auth, example
 from test_ensemble import SHORT
-from test_web_planner import ARTIFACTS, Watched, store
+from test_web_planner import Watched, store
 
-# the planner tests' browser and page, on a server with one SQLite database
-browser = planner.browser
+# the planner tests' page, on a server with one SQLite database
 databases = planner.databases
 watched = planner.watched
 
@@ -44,6 +44,7 @@ def open_ensembles(page: Page, server: Server, mission_id: int) -> None:
     page.goto(f"{server.url}/#ensemble={mission_id}")
     expect(page.locator("#ensemble-start")).to_be_visible()
     expect(page.locator("#mission-title")).to_contain_text(f"#{mission_id}")
+    page.wait_for_load_state("networkidle")  # the mission, its vehicle and history all in
 
 
 def painted_pixels(page: Page, selector: str) -> int:

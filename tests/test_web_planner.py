@@ -15,17 +15,12 @@ from urllib.parse import urlsplit
 
 import httpx
 import pytest
-from playwright.sync_api import Browser, Page, expect, sync_playwright
+from browser_harness import ARTIFACTS
+from playwright.sync_api import Browser, Page, expect
 from server_harness import TOKEN, Databases, Server, auth, example
 
 from missions.geodesy import LocalFrame
 
-ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-    "--disable-component-update", "--no-first-run",
-]  # fmt: skip
 VIEWPORT = {"width": 1280, "height": 800}
 DURATION = '.card .v[data-metric="Duration"]'
 DISTANCE = '.card .v[data-metric="Distance"]'
@@ -56,16 +51,6 @@ SEABED = {
 def databases(request: pytest.FixtureRequest) -> Databases:
     """The page reaches the database only through the API: one backend is enough here."""
     return Databases("sqlite", request)
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Browser]:
-    if not Path(CHROMIUM).exists():
-        pytest.skip(f"{CHROMIUM} is not installed")
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield b
-        b.close()
 
 
 class Watched:

@@ -288,9 +288,11 @@ async function route() {
   monitor.close();
   if (params.has("ensemble")) {
     const missionId = Number(params.get("ensemble"));
-    showView("ensemble");
     if (missionId && missionId !== draft.id) await openMission(missionId);
-    await ensembles.open(params.has("id") ? Number(params.get("id")) : null);
+    // the form is drawn for this mission before the view shows: nothing typed into it is lost
+    const opened = ensembles.open(params.has("id") ? Number(params.get("id")) : null);
+    showView("ensemble");
+    await opened;
     return;
   }
   ensembles.close();

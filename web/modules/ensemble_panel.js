@@ -88,6 +88,7 @@ export class EnsemblePanel {
     this.draft = draft;
     this.save = save;
     this.form = root.querySelector("#ensemble-form");
+    this.issues = []; // the last refusal's, shown until the next start
     this.results = root.querySelector("#ensemble-results");
     this.history = root.querySelector("#ensemble-history");
     this.request = new EnsembleRequest();
@@ -137,6 +138,14 @@ export class EnsemblePanel {
       el("p", { class: "hint" }, "A spread is a normal distribution about the nominal value; empty: not varied."),
       el("div", { class: "field-error", role: "alert", dataset: { path: "" } }),
       el("button", { class: "primary", id: "ensemble-start", onclick: () => this.start() }, "Start ensemble"));
+    this.placeIssues(); // a redraw (the mission saved or reloaded meanwhile) keeps them
+  }
+
+  /** The last refusal's issues next to their fields, the rest in the general slot. */
+  placeIssues() {
+    const unplaced = showIssues(this.form, this.issues);
+    const general = this.form.querySelector('.field-error[data-path=""]');
+    general.textContent = unplaced.map((i) => `${i.path}: ${i.reason}`).join("; ");
   }
 
   async start() {
@@ -144,7 +153,8 @@ export class EnsemblePanel {
     button.disabled = true;
     try {
       if ((this.draft.dirty || !this.draft.id) && !(await this.save())) return;
-      showIssues(this.form, []);
+      this.issues = [];
+      this.placeIssues();
       const ensemble = await post("/ensembles", { mission_id: this.draft.id, ...this.request.toJSON() });
       toast(`Ensemble ${ensemble.id} started: ${ensemble.members} members`);
       history.replaceState(null, "", `#ensemble=${this.draft.id}&id=${ensemble.id}`);
@@ -152,9 +162,8 @@ export class EnsemblePanel {
       await this.show(ensemble.id);
     } catch (e) {
       if (e instanceof ApiError && e.issues.length) {
-        const unplaced = showIssues(this.form, e.issues.map(fieldPath));
-        const general = this.form.querySelector('.field-error[data-path=""]');
-        general.textContent = unplaced.map((i) => `${i.path}: ${i.reason}`).join("; ");
+        this.issues = e.issues.map(fieldPath);
+        this.placeIssues();
         toast(`Not started: ${e.issues.length} value(s) to fix, marked in the form`, "error");
       } else {
         toast(`Not started: ${e instanceof ApiError ? e.problem.detail : e}`, "error");
