@@ -216,7 +216,11 @@ def ensemble_summary(session: Session, record: EnsembleRecord) -> dict[str, Any]
     return aggregate(members)
 
 
-def list_page(session: Session, model: Model, limit: int, offset: int) -> tuple[list[Any], int]:
-    total = session.scalar(select(func.count()).select_from(model))
-    rows = session.scalars(select(model).order_by(model.id).limit(limit).offset(offset))
+def list_page(
+    session: Session, model: Model, limit: int, offset: int, *where: Any
+) -> tuple[list[Any], int]:
+    total = session.scalar(select(func.count()).select_from(model).where(*where))
+    rows = session.scalars(
+        select(model).where(*where).order_by(model.id).limit(limit).offset(offset)
+    )
     return list(rows), int(total or 0)

@@ -164,8 +164,15 @@ def start_ensemble(
 
 
 @router.get("/ensembles", dependencies=READ, tags=["ensembles"])
-def list_ensembles(session: Db, limit: Limit = 50, offset: Offset = 0) -> EnsemblePage:
-    rows, total = list_page(session, EnsembleRecord, limit, offset)
+def list_ensembles(
+    session: Db,
+    limit: Limit = 50,
+    offset: Offset = 0,
+    mission_id: Annotated[int | None, Query(ge=1, le=ROW_ID_MAX)] = None,
+) -> EnsemblePage:
+    """A page of the ensembles, oldest first; ``mission_id``: of that stored mission only."""
+    where = () if mission_id is None else (EnsembleRecord.mission_id == mission_id,)
+    rows, total = list_page(session, EnsembleRecord, limit, offset, *where)
     return EnsemblePage(items=[_ensemble_out(r) for r in rows], total=total, limit=limit,
                         offset=offset)  # fmt: skip
 

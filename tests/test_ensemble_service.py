@@ -242,6 +242,12 @@ def test_stored_mission_ensemble_with_the_python_client(server: Server) -> None:
         with pytest.raises(ApiError) as e:
             gs.cancel_batch("ensembles", job["id"])
         assert e.value.status == 409
+        other = gs.start_ensemble(1, mission=copy.deepcopy(SHORT))  # a document: no mission id
+    with httpx.Client(base_url=f"{server.url}/api/v1", timeout=30) as http:
+        mine = http.get("/ensembles", params={"mission_id": mission_id}).json()
+        assert [j["id"] for j in mine["items"]] == [job["id"]] and mine["total"] == 1
+        every = [j["id"] for j in http.get("/ensembles", params={"limit": 500}).json()["items"]]
+        assert {job["id"], other["id"]} <= set(every)
 
 
 def test_default_local_cluster_and_a_restart(

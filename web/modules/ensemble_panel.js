@@ -347,10 +347,9 @@ export class EnsemblePanel {
     }
     const mine = [];
     try {
-      // the API lists every ensemble, oldest first, with no filter: keep this mission's
       for (let offset = 0, total = 1; offset < total; offset += PAGE) {
-        const page = await get("/ensembles", { query: { limit: PAGE, offset } });
-        mine.push(...page.items.filter((e) => e.mission_id === id));
+        const page = await get("/ensembles", { query: { limit: PAGE, offset, mission_id: id } });
+        mine.push(...page.items);
         total = page.total;
       }
       mine.reverse(); // newest first
