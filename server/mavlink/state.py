@@ -11,11 +11,11 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from missions.behaviours.surface import AT_SURFACE_M  # the GPS antenna out of the water
 from missions.geodesy import LocalFrame
 
 SEAWATER_HPA_PER_M = 1025.0 * 9.80665 / 100.0  # about 100.5 hPa per metre
 SURFACE_HPA = 1013.25
-AT_SURFACE_M = 0.5  # shallower than this the GPS antenna is out of the water
 
 
 @dataclass(frozen=True)
