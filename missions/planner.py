@@ -41,6 +41,8 @@ from sim_core.core.environment import current as _current_ned
 from sim_core.errors import GlideStationError
 from sim_core.steady import SteadyLevelFlight, steady_level_flight
 
+from . import vertical_transit
+from .behaviours.surface import AT_SURFACE_M
 from .schema import Dock, Goto, Hover, Spiral, Surface, Yo, YoProfile
 from .steady_cache import SteadyCache, Unsolved
 from .validation import Issue, MissionError, ResolvedMission, load_mission, resolve
@@ -295,6 +297,8 @@ class _Planner:
         self.env = resolved.environment
         self.cache = cache
         self.water, self.still = cache.still_water(self.env)
+        # vehicles with heave jets and an engine change depth straight up and down
+        self._vertical = bool(self.v.vertical_thrusters() and self.v.engine_names)
         spec = self.v.spec
         self.hotel_w = spec.hull.hotel_power_w.value
         self.capacity = spec.battery.capacity_j.value
@@ -715,10 +719,33 @@ class _Planner:
             self._fly(u=0.0, sink=sink, z_end=z_target)
         s.mode = None
 
+    def _vertical_transit(self, z_target: float, slow_down: bool, tolerance_m: float) -> None:
+        """Straight up or down on the buoyancy engine, as vehicles with heave jets hover."""
+        s = self.s
+        dz = z_target - s.z
+        b_full, w_full = self.cache.get(
+            self.v, self.water, ("vertical", dz < 0),
+            lambda: vertical_transit.full_speed(self.v, self.still, dz < 0),
+        )  # fmt: skip
+        if w_full <= 0.0:
+            raise _Unplannable(f"{self.v.name} has no vertical transit on buoyancy here")
+        swing = self.v.engine_swing_time_s(b_full, self._rho(0.0))
+        dt = vertical_transit.transit_time_s(
+            dz, b_full, w_full, swing, slow_down=slow_down, tolerance_m=tolerance_m
+        )
+        if dt > 0.0:
+            self._set(b_full)
+            power, vn, ve = self._station_keeping(i=None, depth=0.5 * (s.z + z_target))
+            self._advance(dt, vn, ve, dz / dt, power)
+        s.z = z_target
+        s.mode = None
+
     def _surface(self, hold_s: float, final: bool = False) -> None:
         """Climb to the surface from wherever the vehicle is, and hold there."""
         s = self.s
-        if s.z > DEPTH_EPS_M:
+        if s.z > DEPTH_EPS_M and self._vertical:
+            self._vertical_transit(0.0, slow_down=False, tolerance_m=AT_SURFACE_M)
+        elif s.z > DEPTH_EPS_M:
             self._change_depth(0.0)
         if final:
             s.surfacings += 1
@@ -983,29 +1010,41 @@ class _Planner:
 
     def _hover(self, i: int, b: Hover) -> dict[str, Any]:
         s = self.s
-        self._change_depth(b.depth_m)
+        if self._vertical:
+            self._vertical_transit(b.depth_m, slow_down=True, tolerance_m=b.depth_tolerance_m)
+        else:
+            self._change_depth(b.depth_m)
         pitch = self.v.find_dofs("translation", 0)
         self._set(0.0, pitch[0].trim if pitch else None, self._level_roll())
-        cn, ce = self._current(s.t, b.depth_m, b.depth_m)
-        speed = math.hypot(cn, ce)
-        power = 0.0
-        info: dict[str, Any] = {"current_ne_mps": (cn, ce)}
-        vn, ve = cn, ce
-        if self.v.propulsion_thrusters() and speed > HOLD_CURRENT_MPS:
-            try:  # holding station is level flight into the current at its speed
-                lf = self._level(speed, b.depth_m)
-            except Unsolved as e:
-                self._warn(f"behaviours[{i}]: cannot hold station ({e.reason}); drifting")
-            else:
-                self._set(x=lf.moving_mass_x_m)
-                power = self._thrust_power(lf, b.depth_m)
-                vn = ve = 0.0
-                s.heading = math.atan2(-ce, -cn)
-                info.update(thrust_n=lf.thrust_n, thruster_power_w=power)
+        info: dict[str, Any] = {"current_ne_mps": self._current(s.t, b.depth_m, b.depth_m)}
+        power, vn, ve = self._station_keeping(i, b.depth_m, info)
         self._use(_ENGINE, self._trim_energy(b.depth_m, b.duration_s))
         self._advance(b.duration_s, vn, ve, 0.0, power)
         s.mode = None
         return info
+
+    def _station_keeping(
+        self, i: int | None, depth: float, info: dict[str, Any] | None = None
+    ) -> tuple[float, float, float]:
+        """(thruster power, drift north, drift east) holding a position against the current:
+        level flight into the current at its speed, or drifting with it when that fails."""
+        s = self.s
+        cn, ce = self._current(s.t, depth, depth)
+        speed = math.hypot(cn, ce)
+        if not self.v.propulsion_thrusters() or speed <= HOLD_CURRENT_MPS:
+            return 0.0, cn, ce
+        try:
+            lf = self._level(speed, depth)
+        except Unsolved as e:
+            if i is not None:
+                self._warn(f"behaviours[{i}]: cannot hold station ({e.reason}); drifting")
+            return 0.0, cn, ce
+        self._set(x=lf.moving_mass_x_m)
+        power = self._thrust_power(lf, depth)
+        s.heading = math.atan2(-ce, -cn)
+        if info is not None:
+            info.update(thrust_n=lf.thrust_n, thruster_power_w=power)
+        return power, 0.0, 0.0
 
     def _trim_energy(self, z: float, duration: float) -> float:
         levels = (

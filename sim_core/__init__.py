@@ -18,6 +18,7 @@ from .steady import (
     steady_glide,
     steady_level_flight,
     steady_spiral,
+    steady_vertical,
 )
 from .trajectory import Trajectory
 from .vehicle import Vehicle, list_vehicles, load_vehicle, parse_vehicle
@@ -51,4 +52,5 @@ __all__ = [
     "steady_glide",
     "steady_level_flight",
     "steady_spiral",
+    "steady_vertical",
 ]

@@ -7,9 +7,10 @@ from itertools import pairwise
 from typing import Annotated
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from .core.environment import seabed_depth
+from .derived_model import DerivedModel
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 DepthValue = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -18,7 +19,7 @@ DepthValue = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 OPEN_OCEAN_DEPTH_M = 1.0e5
 
 
-class Bathymetry(BaseModel):
+class Bathymetry(DerivedModel):
     """Seabed depth (positive down, m) on a rectilinear grid, bilinear in between.
 
     Outside the grid the nearest edge value holds; ``contains`` tells whether a point is on it.

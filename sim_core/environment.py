@@ -11,6 +11,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from .bathymetry import OPEN_OCEAN_DEPTH_M, Bathymetry
+from .derived_model import DerivedModel
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 
@@ -82,7 +83,7 @@ class CurrentField(BaseModel):
         return cls(depths_m=depths_m, velocity_ned_mps=[list(velocity_ned_mps)])
 
 
-class Environment(BaseModel):
+class Environment(DerivedModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
     density: ConstantDensity | Teos10Density = Field(
         default_factory=Teos10Density, discriminator="model"

@@ -423,3 +423,39 @@ def steady_level_flight(
     return SteadyLevelFlight(
         alpha, alpha, 0.0, V, net, x, thrust_n=float(T), thrusters=tuple(names)
     )
+
+
+def steady_vertical(
+    vehicle: Vehicle,
+    *,
+    net_buoyancy_kg: float,
+    environment: Environment | None = None,
+    depth_m: float | None = None,
+) -> SteadyGlide:
+    """Straight up or down at level pitch on buoyancy alone (eFolaga's vertical transits).
+
+    Solves the vertical speed at which the hull's heave drag carries the net buoyancy, and the
+    pitch-mass position that keeps the pitch level meanwhile. Left to itself the hull slides
+    off into a steep glide (the state is unstable in pitch); a pitch loop holds it, as the hover
+    controller does. The answer has a ±90° path (``vertical_speed_mps`` positive rising).
+    """
+    if not isinstance(net_buoyancy_kg, int | float) or not math.isfinite(net_buoyancy_kg):
+        raise CommandError("net_buoyancy_kg", net_buoyancy_kg, "must be finite")
+    if abs(net_buoyancy_kg) < 1e-9:
+        raise CommandError("net_buoyancy_kg", net_buoyancy_kg, "neutral: the vehicle does not move")
+    env = environment or Environment.constant()
+    m = _Model(vehicle, env, depth_m, None)
+    sign = -1.0 if net_buoyancy_kg > 0 else 1.0  # body z is down: buoyant means w < 0
+
+    def resid(p: np.ndarray) -> np.ndarray:
+        w, x = p
+        a = m.accel(m.commands(net_buoyancy_kg, x), (0.0, 0.0, 0.0), (0.0, 0.0, w), (0, 0, 0))
+        return np.array([a[2], a[4]])
+
+    trim = vehicle.find_dofs("translation", 0)[0].trim
+    guesses = [np.array([sign * s, trim]) for s in (0.1, 0.3, 0.03, 1.0)]
+    w, x = _solve(resid, guesses, lambda p: p[0] * sign > 0)
+    m.commands(net_buoyancy_kg, x, check=True)
+    return SteadyGlide(
+        sign * math.pi / 2, 0.0, -sign * math.pi / 2, abs(float(w)), net_buoyancy_kg, float(x)
+    )

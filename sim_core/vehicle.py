@@ -445,6 +445,24 @@ class Vehicle:
         ]
         return min(ends), max(ends)
 
+    def engine_swing_time_s(self, net_buoyancy_kg: float, rho: float) -> float:
+        """Seconds for the engines, sharing the work, to change the net buoyancy by an amount
+        at their slowest rate (0 with no engine)."""
+        times = []
+        engines = self.spec.buoyancy_engines
+        for e in engines:
+            r = e.rate
+            if r.model == "constant":
+                rate = min(r.up.value, r.down.value)
+            elif r.model == "piston_pump":
+                rate = (r.displacement_m3_per_rev.value * r.nominal_speed_rps.value
+                        * r.volumetric_efficiency.value)  # fmt: skip
+            else:
+                rate = max(min(min(r.up), min(r.down)), 1e-9)
+            per_kg = 1.0 / rho if e.kind == "displacement" else 1.0  # m³ or kg per kg
+            times.append(abs(net_buoyancy_kg) / len(engines) * per_kg / rate)
+        return max(times, default=0.0)
+
     def engine_levels_for(
         self, net_buoyancy_kg: float, rho: float, check: bool = True, depth_m: float = 0.0
     ) -> np.ndarray:
@@ -515,6 +533,10 @@ class Vehicle:
     def propulsion_thrusters(self) -> list[str]:
         """Thrusters that push along the body x axis (jets for attitude are not among them)."""
         return [t.name for t in self.spec.thrusters if abs(t.direction.value[0]) > 0.9]
+
+    def vertical_thrusters(self) -> list[str]:
+        """Thrusters that push along the body z axis (eFolaga's heave jets)."""
+        return [t.name for t in self.spec.thrusters if abs(t.direction.value[2]) > 0.9]
 
     def find_dofs(self, kind: str, axis_index: int | None = None) -> list[Dof]:
         """Drives of a kind (and, for translations, along a body axis)."""

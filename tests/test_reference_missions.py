@@ -107,9 +107,6 @@ def test_zju_glides_in_and_docks_in_a_cross_current():
 
 
 COMPARED = ["slocum_route", "zju_dock", "thauv_four_stage", "efolaga_sample"]
-# where the prediction is not yet within 15 % of the flight: the controllers' own work (pitch
-# trimming with the masses, propelled depth and heading control) is not in the plan
-ENERGY_SHORT = {"zju_dock", "efolaga_sample"}
 
 
 @pytest.fixture(scope="module", params=COMPARED)
@@ -130,8 +127,5 @@ def test_predicted_duration_within_15_percent_of_the_flight(compared):
 
 
 def test_predicted_energy_within_15_percent_of_the_flight(compared):
-    name, plan, flown = compared
-    within = plan.energy.total == pytest.approx(flown["energy_j"], rel=0.15)
-    if name in ENERGY_SHORT and not within:
-        pytest.xfail("control effort (mass trimming, propelled loops) not yet in the plan")
-    assert within
+    _, plan, flown = compared
+    assert plan.energy.total == pytest.approx(flown["energy_j"], rel=0.15)

@@ -148,3 +148,39 @@ def test_steady_spiral_turns_with_roll_mass(slocum, still_water):
     s = traj.summary()
     assert math.radians(s["turn_rate_dps"]) == pytest.approx(left.turn_rate_rps, rel=0.005)
     assert math.radians(s["roll_deg"]) == pytest.approx(left.roll_rad, abs=math.radians(0.05))
+
+
+def test_hover_descent_flies_at_the_steady_vertical_speed():
+    """eFolaga going down to hover: on full ballast the controlled hull sinks, level, at the
+    speed the steady vertical solver gives (the pitch loop holds the unstable level state)."""
+    from missions.runner import run_mission
+    from missions.validation import parse_mission, resolve
+
+    mission = parse_mission({
+        "schema": "glidestation.mission/1", "name": "straight down", "vehicle": "efolaga",
+        "origin": {"lat_deg": 43.7, "lon_deg": 10.3},
+        "behaviours": [{"type": "hover", "depth_m": 60, "duration_s": 10}],
+    })  # fmt: skip
+    resolved = resolve(mission)
+    r = run_mission(resolved, record_dt=2.0)
+    assert r.status == "completed", r.reason
+    env = resolved.environment
+    rho = env.density_at(30.0)
+    b = resolved.vehicle.net_buoyancy_range_kg(rho, 30.0)[0]
+    g = sim_core.steady_vertical(resolved.vehicle, net_buoyancy_kg=b, environment=env, depth_m=30.0)
+    t, depth = r.trajectory.t, r.trajectory.depth
+    full = (depth > 20.0) & (depth < 45.0)  # the engine at full, before the slowing down
+    sinking = np.gradient(depth, t)[full]
+    assert sinking.mean() == pytest.approx(-g.vertical_speed_mps, rel=0.03)
+    assert np.abs(np.degrees(r.trajectory.euler[full, 1])).max() < 1.0
+
+
+def test_a_still_water_copy_of_an_environment_drops_its_current():
+    """Derived arrays are not carried into copies: the steady solvers fly still water even when
+    the environment's arrays were read before (they were not, once)."""
+    env = sim_core.Environment.constant(current=sim_core.CurrentField.uniform(0.3, 0.1))
+    assert env.arrays[6].ravel()[:2].tolist() == [0.3, 0.1]
+    still = env.model_copy(update={"current": sim_core.CurrentField()})
+    assert np.all(still.arrays[6] == 0.0)
+    bed = env.model_copy(update={"bathymetry": sim_core.Bathymetry.flat(80.0)})
+    assert bed.seabed_depth_at(0.0, 0.0) == 80.0 and bed.arrays[6].ravel()[0] == 0.3

@@ -41,7 +41,7 @@ class GotoBehaviour(Behaviour):
 
     def start(self, ctx: Context) -> None:
         if self.spec.leg_mode in ("glide", "hybrid") and self.spec.profile is not None:
-            self.cycle = YoCycle(ctx, self.spec.profile)
+            self.cycle = YoCycle(ctx, self.spec.profile, powered=self.spec.leg_mode == "hybrid")
 
     def _current_estimate(self, ctx: Context) -> tuple[float, float]:
         """Depth-averaged current over the band the legs are flown in: the dead reckoning's

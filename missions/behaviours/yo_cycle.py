@@ -1,14 +1,17 @@
 """The sawtooth between a top and a bottom, shared by the yo and goto behaviours.
 
 Inflections cope with actuator lag: the turn is triggered early by the depth the vehicle still
-covers while its buoyancy engine swings through neutral, and the old buoyancy is kept until the
-pitch has come round past ``hold_buoyancy_until_pitch_deg`` when the profile asks for it (the
-RHUG sea-trial rule), so the vehicle never flies the new buoyancy pointing the old way.
+covers while its buoyancy engine swings through neutral (on a hybrid leg, where the propeller
+drives the path, while the pitch mass swings back to level), and the old buoyancy is kept until
+the pitch has come round past ``hold_buoyancy_until_pitch_deg`` when the profile asks for it
+(the RHUG sea-trial rule), so the vehicle never flies the new buoyancy pointing the old way.
 """
 
 from __future__ import annotations
 
 import math
+
+from sim_core.core import layout as L
 
 from ..navigation import Nav
 from ..schema import YoProfile
@@ -17,9 +20,12 @@ from .base import Context
 
 
 class YoCycle:
-    def __init__(self, ctx: Context, profile: YoProfile) -> None:
+    def __init__(self, ctx: Context, profile: YoProfile, powered: bool = False) -> None:
         self.profile = profile
+        self.powered = powered
         v = ctx.vehicle
+        pitch = v.find_dofs("translation", 0)
+        self.pitch_dof = v.dofs.index(pitch[0]) if pitch else None
         rho = ctx.env.surface_density
         lo, hi = v.net_buoyancy_range_kg(rho)
         self.b = (
@@ -30,29 +36,9 @@ class YoCycle:
         hold = profile.hold_buoyancy_until_pitch_deg
         self.hold = math.radians(hold) if hold is not None else None
         self.diving = True
-        self.swing_s = self._swing_time(ctx)
+        self.swing_s = v.engine_swing_time_s(self.b, rho)
         self.turned_at = -math.inf
         self.dive_pending = True  # logged on the first step of the dive, after any surfacing
-
-    def _swing_time(self, ctx: Context) -> float:
-        """Seconds for the engines to take the net buoyancy from one side to neutral."""
-        v = ctx.vehicle
-        rates = []
-        for e in v.spec.buoyancy_engines:
-            r = e.rate
-            if r.model == "constant":
-                rates.append(min(r.up.value, r.down.value))
-            elif r.model == "piston_pump":
-                rates.append(r.displacement_m3_per_rev.value * r.nominal_speed_rps.value
-                             * r.volumetric_efficiency.value)  # fmt: skip
-            else:
-                rates.append(max(min(min(r.up), min(r.down)), 1e-9))
-        if not rates:
-            return 0.0
-        per_engine = self.b / len(rates)
-        kinds = [1.0 / ctx.env.surface_density if e.kind == "displacement" else 1.0
-                 for e in v.spec.buoyancy_engines]  # fmt: skip
-        return max(per_engine * k / r for k, r in zip(kinds, rates, strict=True))
 
     def step(self, ctx: Context, heading: float | None) -> tuple[Setpoint, bool]:
         """Setpoint, and whether a climb just reached the top (a yo completed)."""
@@ -63,7 +49,8 @@ class YoCycle:
         # the vehicle keeps moving while the buoyancy swings through neutral: turn early, but
         # never by more than half the band
         band = p.bottom_depth_m - p.top_depth_m
-        lead = min(abs(nav.vertical_speed_mps) * self.swing_s, 0.5 * band)
+        swing = self._pitch_swing_s(ctx) if self.powered else self.swing_s
+        lead = min(abs(nav.vertical_speed_mps) * swing, 0.5 * band)
         if not p.anticipate_lag:
             lead = 0.0
         rising = nav.vertical_speed_mps > 0.0
@@ -92,6 +79,15 @@ class YoCycle:
             self.dive_pending = False
             ctx.event("dive", f"dive {ctx.yos + 1} started", yo=ctx.yos + 1)
         return self._setpoint(nav, heading), at_top
+
+    def _pitch_swing_s(self, ctx: Context) -> float:
+        """Seconds for the pitch mass to come from where it is back to its trim."""
+        if self.pitch_dof is None or ctx.x is None:
+            return self.swing_s
+        v = ctx.vehicle
+        k = self.pitch_dof
+        position = ctx.x[v.state_offsets["dof"].start + k]
+        return abs(position - v.dofs[k].trim) / v.arrays[8][k, L.DOF_RATE]
 
     def _setpoint(self, nav: Nav, heading: float | None) -> Setpoint:
         if self.diving:

@@ -7,8 +7,12 @@
   which).
 - Propelled and hover: thrusters, jets, mounts and surfaces by bounded least-squares
   allocation of wanted body accelerations (surge from a speed PI, pitch and yaw from PD laws,
-  heave from a depth PD when hovering) through the effectiveness matrix of the model; the
-  moving masses and the buoyancy engine trim slowly underneath.
+  sway damped where lateral jets can push without turning) through the effectiveness matrix of
+  the model; the moving masses and the buoyancy engine trim slowly underneath.
+- Hover depth changes are the eFolaga's glider-like heave: the buoyancy engine carries the
+  vehicle up or down at the speed its present setting sustains (the steady vertical solver),
+  slowing as the depth nears so the engine has time to swing back; the jets only brake and
+  hold, and their mean push is handed over to the engine (no integrator to wind up).
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from sim_core import Controls
 from sim_core.angles import wrap_angle
 from sim_core.errors import GlideStationError, SimulationError
 
+from .. import vertical_transit
 from ..navigation import Nav
 from ..setpoint import Setpoint
 from .effectiveness import Effectiveness
@@ -33,7 +38,10 @@ from .pid import Pid
 PITCH_OMEGA, PITCH_ZETA = 0.6, 0.9
 YAW_OMEGA, YAW_ZETA = 0.4, 0.9
 ROLL_OMEGA, ROLL_ZETA = 0.8, 0.9
-HEAVE_OMEGA, HEAVE_ZETA = 0.25, 1.0
+HEAVE_RATE = 0.5  # 1/s: vertical-speed errors close at this rate on the jets
+OFFLOAD_TIME_S = 30.0  # the jets' mean heave push moves to the buoyancy engine over this time
+SWAY_RATE = 0.5  # 1/s: side-slip through the water damped at this rate
+HOLD_BAND_M = 1.0  # hover: within this of the depth the jets are holding, not braking
 STATION_OMEGA, STATION_ZETA = 0.15, 1.0
 HEADING_TIME_S = 40.0  # glide: wanted turn rate = heading error / this
 DEPTH_TO_PITCH = 0.05  # propelled: rad of pitch per m of depth error
@@ -90,7 +98,12 @@ class VehicleController:
         self.pitch_pid = Pid(
             self.gains.pitch_kp, self.gains.pitch_ki, self.gains.pitch_kd, -0.3, 0.3
         )
-        self.depth_pid = Pid(0.02, 0.0005)  # hover: kg of buoyancy per m of depth error
+        self.b_range = vehicle.net_buoyancy_range_kg(self.rho) if vehicle.engine_names else (0, 0)
+        # hover: the engine's share of holding a depth (kg), from the jets' mean push
+        self.hover_trim_kg = 0.0
+        self._vertical: dict[bool, tuple[float, float]] = {}  # rising → (buoyancy, speed)
+        # lateral jets in pairs push sideways without turning: side-slip can be held at zero
+        self.lateral_pairs = sum(abs(t.direction.value[1]) > 0.9 for t in spec.thrusters) >= 4
         # propelled: rad of pitch per m of depth error (nose down to go deeper), rate damped
         self.depth_pitch_pid = Pid(
             -DEPTH_TO_PITCH, -0.002, 8.0 * DEPTH_TO_PITCH, -MAX_PROPELLED_PITCH, MAX_PROPELLED_PITCH
@@ -99,8 +112,8 @@ class VehicleController:
         self._turn_cache: dict[tuple[float, float], float] = {}
         self._thrust_cache: dict[float, float] = {}
         self._engine_cache: dict[float, dict[str, float]] = {}
-        self.b_range = vehicle.net_buoyancy_range_kg(self.rho) if vehicle.engine_names else (0, 0)
         self.last_mode: str | None = None
+        self._heave_w: float | None = None  # hover: wanted vertical speed (down +) this update
 
     def _engine_commands(self, b: float) -> dict[str, float]:
         """Engine levels for a net buoyancy at the surface (the glider's setting), cached."""
@@ -179,9 +192,9 @@ class VehicleController:
             self.last_mode = sp.mode
         cmd: dict[str, float] = {}
         b = sp.net_buoyancy_kg if sp.net_buoyancy_kg is not None else 0.0
-        if sp.mode in ("hover",) and sp.depth_m is not None:
-            # buoyancy creeps towards holding the depth; the jets do the fast part
-            b = self.depth_pid.update(nav.depth_m - sp.depth_m, dt)
+        self._heave_w = None
+        if sp.mode == "hover" and sp.depth_m is not None:
+            b = self._hover_heave(sp, nav, x, b, dt)
         if self.vehicle.engine_names:
             b = min(max(b, self.b_range[0]), self.b_range[1])
             cmd.update(self._engine_commands(b))
@@ -190,6 +203,47 @@ class VehicleController:
         else:
             self._allocated(sp, nav, x, u, b, cmd, dt)
         return self._clip(cmd)
+
+    # hover heave ------------------------------------------------------------------------------
+    def _vertical_speed(self, rising: bool) -> tuple[float, float]:
+        """(net buoyancy, speed) of the fastest vertical transit on buoyancy alone, one way."""
+        if rising not in self._vertical:
+            self._vertical[rising] = vertical_transit.full_speed(self.vehicle, self.env, rising)
+        return self._vertical[rising]
+
+    def _hover_heave(self, sp: Setpoint, nav: Nav, x: np.ndarray, b: float, dt: float) -> float:
+        """Buoyancy for a hover depth, and the vertical speed the jets are to keep (down +)."""
+        assert sp.depth_m is not None
+        dz = sp.depth_m - nav.depth_m
+        rising = dz < 0
+        b_full, w_full = self._vertical_speed(rising)
+        if not self.vehicle.engine_names or w_full <= 0.0:
+            self._heave_w = math.copysign(min(abs(dz) * HEAVE_RATE, 0.3), dz)
+            return b
+        swing = self.vehicle.engine_swing_time_s(b_full, self.rho)
+        # surfacing (the behaviour asks for all the buoyancy there is) does not slow down
+        surfacing = sp.net_buoyancy_kg is not None and sp.net_buoyancy_kg * b_full > 0
+        w_want = vertical_transit.wanted_speed(dz, w_full, swing, slow_down=not surfacing)
+        b_cmd = vertical_transit.buoyancy_for(w_want, b_full, w_full) + self.hover_trim_kg
+        if surfacing:
+            b_cmd = sp.net_buoyancy_kg
+        # what the present setting sustains: the jets do not push a transit faster than that
+        levels = x[self.vehicle.state_offsets["engine"]]
+        b_now = self.vehicle.net_buoyancy_kg(levels, self.rho, nav.depth_m) - self.hover_trim_kg
+        w_now = vertical_transit.speed_of(b_now, b_full, w_full)
+        self._heave_w = math.copysign(min(w_want, w_now), dz)
+        return b_cmd
+
+    def _offload_heave(self, names: list[str], values: np.ndarray, nav: Nav, dt: float) -> None:
+        """Move the jets' mean heave push onto the buoyancy engine, slowly."""
+        push = 0.0  # N, down in the body frame
+        for n, f in zip(names, values, strict=True):
+            i = self.vehicle.thruster_names.index(n) if n in self.vehicle.thruster_names else -1
+            if i >= 0:
+                push += f * self.vehicle.spec.thrusters[i].direction.value[2]
+        lo, hi = self.b_range
+        self.hover_trim_kg -= push / 9.81 * min(dt / OFFLOAD_TIME_S, 1.0)
+        self.hover_trim_kg = min(max(self.hover_trim_kg, lo), hi)
 
     def _pitch_mass(
         self, pitch_cmd: float, nav: Nav, b: float, cmd: dict, dt: float, x: np.ndarray
@@ -286,8 +340,8 @@ class VehicleController:
         if sp.depth_m is not None:
             dz = sp.depth_m - nav.depth_m
             zdot = -nav.vertical_speed_mps
-            if sp.mode == "hover":
-                want[2] = HEAVE_OMEGA**2 * dz - 2 * HEAVE_ZETA * HEAVE_OMEGA * zdot
+            if sp.mode == "hover" and self._heave_w is not None:
+                want[2] = HEAVE_RATE * (self._heave_w - zdot)
                 weight[2] = 1.0
             else:
                 pitch_cmd = self.depth_pitch_pid.update(dz, dt, zdot)
@@ -304,13 +358,19 @@ class VehicleController:
         else:
             want[5] = -2 * YAW_ZETA * YAW_OMEGA * r
         weight[5] = 1.0
+        if self.lateral_pairs and sp.mode != "hover":
+            want[1] = -SWAY_RATE * nav.velocity_water_body[1]
+            weight[1] = 1.0
         # slow trims: the pitch mass at its level-flight place, the roll mass against roll
         if self.pitch_dofs:
             self._pitch_mass(pitch_cmd, nav, 0.0, cmd, dt, x)
         if self.roll_dofs:
             for n in self.roll_dofs:
                 cmd[n] = u[self.vehicle.command_names.index(n)]
-        self._allocate(nav, x, u, want, weight, cmd)
+        names, values = self._allocate(nav, x, u, want, weight, cmd)
+        holding = sp.depth_m is not None and abs(sp.depth_m - nav.depth_m) < HOLD_BAND_M
+        if self._heave_w is not None and sp.net_buoyancy_kg is None and holding:
+            self._offload_heave(names, values, nav, dt)
 
     def _allocate(
         self,
@@ -320,11 +380,12 @@ class VehicleController:
         want: np.ndarray,
         weight: np.ndarray,
         cmd: dict,
-    ) -> None:
-        """Fast actuators for the wanted body accelerations (bounded least squares)."""
+    ) -> tuple[list[str], np.ndarray]:
+        """Fast actuators for the wanted body accelerations (bounded least squares); the
+        actuators allocated and their new settings."""
         names = [n for n in self.fast if n not in cmd]
         if not names:
-            return
+            return names, np.zeros(0)
         B = self.eff.matrix(nav.t_s, x, u, names)
         a0 = self.eff.accelerations(nav.t_s, x, u)
         # only the change the loops ask for, relative to the present accelerations of the axes
@@ -345,8 +406,10 @@ class VehicleController:
             ),
             bounds=(lo / scale, hi / scale + 1e-12),
         )
-        for n, value in zip(names, now + res.x * scale, strict=True):
+        values = now + res.x * scale
+        for n, value in zip(names, values, strict=True):
             cmd[n] = float(value)
+        return names, values
 
     def _clip(self, cmd: dict[str, float]) -> dict[str, float]:
         limits = self.vehicle.command_limits
