@@ -13,8 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import sim_core
-from sim_core.core.environment import current
-from sim_core.core.quaternion import body_to_ned, ned_to_body, to_euler
+from sim_core.core.state_readout import readout
 
 
 @dataclass(frozen=True)
@@ -43,23 +42,20 @@ class Nav:
 
 
 def read_nav(t: float, x: np.ndarray, env: sim_core.Environment, hull_height: float) -> Nav:
-    q = (x[3], x[4], x[5], x[6])
-    roll, pitch, yaw = to_euler(*q)
-    v = (x[7], x[8], x[9])
-    vc = current(*env.arrays[4:7], t, x[2])[0]
-    vc_b = ned_to_body(q, vc)
-    seabed = env.seabed_depth_at(x[0], x[1])
+    r = readout(t, x, *env.arrays[4:7])
+    n, e, z = float(x[0]), float(x[1]), float(x[2])
+    seabed = env.seabed_depth_at(n, e) if env.bathymetry is not None else math.inf
     return Nav(
         t_s=t,
-        north_m=float(x[0]),
-        east_m=float(x[1]),
-        depth_m=float(x[2]),
-        roll_rad=roll,
-        pitch_rad=pitch,
-        yaw_rad=yaw,
-        velocity_water_body=(v[0] - vc_b[0], v[1] - vc_b[1], v[2] - vc_b[2]),
-        velocity_ground_ned=body_to_ned(q, v),
-        rates_body=(x[10], x[11], x[12]),
-        altitude_m=seabed - x[2] - 0.5 * hull_height,
-        current_ned=vc,
+        north_m=n,
+        east_m=e,
+        depth_m=z,
+        roll_rad=r[0],
+        pitch_rad=r[1],
+        yaw_rad=r[2],
+        velocity_water_body=r[3:6],
+        velocity_ground_ned=r[6:9],
+        rates_body=r[9:12],
+        altitude_m=seabed - z - 0.5 * hull_height,
+        current_ned=r[12:15],
     )

@@ -33,9 +33,10 @@ from .vehicle_spec import (
 PRESET_DIR = Path(__file__).parent / "vehicles"
 
 # loop gains of the drives (1/s): properties of the servo electronics, not of the vehicle data,
-# chosen fast against the vehicle's motion and slow enough for RK4 at dt = 0.1 s
-DRIVE_KP = 2.0
-DRIVE_KV = 8.0
+# fast against the vehicle's motion (a double pole at KV/2 = KP·2, critically damped, 0.4 s)
+# and slow enough for RK4 at a glider's half-second step (stable to 2.8/KV = 0.56 s)
+DRIVE_KP = 1.25
+DRIVE_KV = 5.0
 ENGINE_GAIN = 2.0
 MOUNT_GAIN = 5.0
 SURFACE_GAIN = 5.0
@@ -434,7 +435,7 @@ class Vehicle:
                 volume += level
             else:
                 mass += level
-        return rho * volume - mass
+        return float(rho * volume - mass)
 
     def net_buoyancy_range_kg(self, rho: float, depth_m: float = 0.0) -> tuple[float, float]:
         """Lowest and highest net buoyancy the engines reach together."""
@@ -580,10 +581,12 @@ class Vehicle:
                 raise CommandError(name, value, "command must be a finite number")
             merged[name] = float(value)
         out = np.array([merged[n] for n in self.command_names], dtype=float)
+        if not check:
+            return out
         for i, (name, (lo, hi)) in enumerate(
             zip(self.command_names, self._command_limits, strict=True)
         ):
-            if check and not lo - 1e-9 <= out[i] <= hi + 1e-9:
+            if not lo - 1e-9 <= out[i] <= hi + 1e-9:
                 raise CommandError(name, out[i], f"outside its travel [{lo:.6g}, {hi:.6g}]")
         return out
 

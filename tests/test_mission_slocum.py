@@ -60,6 +60,22 @@ def test_time_and_energy_are_sensible(flown):
     assert 0.9 < s["battery_soc"] < 1.0
 
 
+def test_the_route_flies_the_same_at_half_the_physics_step(flown):
+    """The preset's half-second RK4 step is converged: at a quarter second the same route takes
+    the same time and energy, and the track stays within a few control cycles' travel of it
+    (an inflection or surfacing decided one 4 s cycle apart shifts it by about 2 m)."""
+    resolved = resolve(load_mission(ROUTE))
+    assert flown.summary["steps"] * 0.5 == pytest.approx(flown.summary["duration_s"], rel=0.01)
+    fine = run_mission(resolved, record_dt=5.0, dt=0.25)
+    for key in ("duration_s", "energy_j", "distance_m"):
+        assert fine.summary[key] == pytest.approx(flown.summary[key], rel=0.01), key
+    n = min(len(fine.trajectory.t), len(flown.trajectory.t)) // 2  # the first half, in step
+    apart = np.linalg.norm(
+        fine.trajectory.position_ned[:n] - flown.trajectory.position_ned[:n], axis=1
+    )
+    assert apart.max() < 20.0
+
+
 def test_crabs_into_the_cross_current(flown):
     """On the northward first leg the 0.2 m/s easterly current is crabbed out."""
     pos = flown.trajectory.position_ned

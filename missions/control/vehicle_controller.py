@@ -117,7 +117,7 @@ class VehicleController:
 
     def _engine_commands(self, b: float) -> dict[str, float]:
         """Engine levels for a net buoyancy at the surface (the glider's setting), cached."""
-        key = round(b, 5)
+        key = round(float(b), 5)
         if key not in self._engine_cache:
             self._engine_cache[key] = Controls(net_buoyancy_kg=key).to_commands(
                 self.vehicle, self.rho, False
@@ -263,6 +263,14 @@ class VehicleController:
 
     def _glide(self, sp: Setpoint, nav: Nav, b: float, cmd: dict, dt: float, x: np.ndarray) -> None:
         pitch_cmd = sp.pitch_rad if sp.pitch_rad is not None else 0.0
+        powered = sp.speed_mps is not None and bool(self.vehicle.propulsion_thrusters())
+        if pitch_cmd * b > 0 and self.vehicle.engine_names and not powered:
+            # unpowered, the pitch follows the buoyancy round: nosing down while still buoyant
+            # (leaving the surface, the engine still pumping) only stands the hull on its nose
+            levels = x[self.vehicle.state_offsets["engine"]]
+            swung = self.vehicle.net_buoyancy_kg(levels, self.rho) / b
+            # in tenths: the steady-glide feed-forward is solved once per step of the ramp
+            pitch_cmd *= round(min(max(swung, 0.0), 1.0), 1)
         x_ff = 0.0
         if self.pitch_dofs:
             x_ff = self._pitch_mass(pitch_cmd, nav, b, cmd, dt, x)
@@ -272,13 +280,14 @@ class VehicleController:
             setting = sp.roll_mass
         elif self.roll_dofs and sp.heading_rad is not None and abs(b) > 1e-3:
             gain = self._turn_gain(b, x_ff)
-            if gain:
+            # the turn gain is the steady glide's: steer once the pitch is near it
+            if gain and abs(nav.pitch_rad - pitch_cmd) < 0.5 * abs(pitch_cmd):
                 r_max = abs(gain) * 0.5 * self.roll_travel
                 e = wrap_angle(sp.heading_rad - nav.yaw_rad)
                 setting = min(max(e / HEADING_TIME_S, -r_max), r_max) / gain
         for n in self.roll_dofs:
             cmd[n] = setting
-        assist = sp.speed_mps is not None and bool(self.vehicle.propulsion_thrusters())
+        assist = powered
         # thrusters turn the vehicle where the roll mass cannot (none, or no turn from it in
         # this glide) and whenever they are running anyway (a hybrid leg's speed)
         yaw_by_thrust = (

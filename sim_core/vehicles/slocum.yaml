@@ -77,7 +77,7 @@ limits:
   glide_speed_mps: {value: [0.2, 0.45], source: "estimated: typical Slocum horizontal speed"}
 control:
   period_s: {value: 4.0, source: "estimated: the Slocum's 4 s behaviour/control cycle"}
-  physics_dt_s: {value: 0.25, source: "estimated: well inside the pitch mode's ~6 s time scale; the drives' servo poles keep RK4 stable to 0.31 s"}
+  physics_dt_s: {value: 0.5, source: "estimated: well inside the pitch mode's ~6 s time scale; the drives' servo poles keep RK4 stable to 0.56 s, and the reference route flies the same at half the step (tests/test_mission_slocum.py)"}
   pitch_kp: {value: 0.3, source: "estimated: tuned in simulation on the reference route at the 4 s cycle"}
   pitch_ki: {value: 0.01, source: "estimated: tuned in simulation on the reference route at the 4 s cycle"}
   pitch_kd: {value: 0.0, source: "estimated: tuned in simulation on the reference route at the 4 s cycle"}
