@@ -222,10 +222,16 @@ def _arrival(m: Mapping[str, Any], k: int) -> float | None:
     return arrivals[k] if k < len(arrivals) else None
 
 
+CORRIDORS = ("corridor_time", "corridor_legs")
+
+
 def aggregate(
-    members: Iterable[Mapping[str, Any]], percentiles: Sequence[float] = PERCENTILES
+    members: Iterable[Mapping[str, Any]],
+    percentiles: Sequence[float] = PERCENTILES,
+    corridors: bool = True,
 ) -> dict[str, Any]:
-    """The ensemble's distributions from its members (failed members are counted apart)."""
+    """The ensemble's distributions from its members (failed members are counted apart);
+    ``corridors=False`` leaves out the track corridors (the bulk of it, and of its cost)."""
     members = sorted(members, key=lambda m: m["index"])
     flown = [m for m in members if m["status"] != ERROR]
     errors = [m for m in members if m["status"] == ERROR]
@@ -256,9 +262,11 @@ def aggregate(
             ),
             "attempts": stats([m["dock_attempts"] for m in docking], percentiles),
         },
-        "corridor_time": time_corridor(flown, percentiles),
-        "corridor_legs": leg_corridors(flown, percentiles),
-    }
+    } | (
+        {"corridor_time": time_corridor(flown, percentiles),
+         "corridor_legs": leg_corridors(flown, percentiles)}
+        if corridors else {}
+    )  # fmt: skip
 
 
 MEMBER_COLUMNS = (

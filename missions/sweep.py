@@ -115,41 +115,73 @@ class SweepSpec(BaseModel):
     def _check(self) -> SweepSpec:
         names = set(self.fixed) | set(self.grid) | {k for p in self.points for k in p}
         for name in sorted(names):
-            check_parameter(self.evaluate, name)
+            try:
+                check_parameter(self.evaluate, name)
+            except ValueError as e:
+                raise SpecCheckError(self._where(name), name, str(e)) from None
         for name, values in self.grid.items():
             if not values:
-                raise ValueError(f"grid.{name}: needs at least one value")
-        vehicles = [self.vehicle, self.fixed.get("vehicle"), *self.grid.get("vehicle", [])]
-        vehicles += [p.get("vehicle") for p in self.points]
-        for v in vehicles:
+                raise SpecCheckError(
+                    f"grid.{name}", values, f"grid.{name}: needs at least one value"
+                )
+        vehicles = [("vehicle", self.vehicle), ("fixed.vehicle", self.fixed.get("vehicle"))]
+        vehicles += [(f"grid.vehicle[{i}]", v) for i, v in enumerate(self.grid.get("vehicle", []))]
+        vehicles += [(f"points[{i}].vehicle", p.get("vehicle")) for i, p in enumerate(self.points)]
+        for where, v in vehicles:
             if v is not None and not isinstance(v, str):
-                raise ValueError(f"vehicle {v!r}: a vehicle is a preset name or a file")
+                raise SpecCheckError(
+                    where, v, f"vehicle {v!r}: a vehicle is a preset name or a file"
+                )
         if self.evaluate in ("mission", "plan") and self.mission is None:
-            raise ValueError(f"evaluate {self.evaluate!r} needs a mission")
+            raise SpecCheckError("mission", None, f"evaluate {self.evaluate!r} needs a mission")
         if (
             self.evaluate not in ("mission", "plan")
             and self.vehicle is None
             and ("vehicle" not in names)
         ):
-            raise ValueError("give a vehicle (or sweep the parameter 'vehicle')")
+            raise SpecCheckError(
+                "vehicle", None, "give a vehicle (or sweep the parameter 'vehicle')"
+            )
         known = OUTPUTS[self.evaluate]
         if known is not None:
-            for out in self.outputs:
+            for i, out in enumerate(self.outputs):
                 if out not in known:
-                    raise ValueError(
-                        f"output {out!r}: {self.evaluate} gives {', '.join(sorted(known))}"
-                    )
+                    raise SpecCheckError(
+                        f"outputs[{i}]", out,
+                        f"output {out!r}: {self.evaluate} gives {', '.join(sorted(known))}",
+                    )  # fmt: skip
         size = math.prod(len(v) for v in self.grid.values()) * max(1, len(self.points))
         if size > MAX_POINTS:
-            raise ValueError(f"{size} points: at most {MAX_POINTS}")
-        for p in self.plots:
-            for name in (p.x, p.series):
+            raise SpecCheckError("grid", size, f"{size} points: at most {MAX_POINTS}")
+        for i, p in enumerate(self.plots):
+            for key, name in (("x", p.x), ("series", p.series)):
                 if name is not None and name not in names:
-                    raise ValueError(f"plot {p.file}: {name!r} is not a swept parameter")
-            for y in p.y:
+                    reason = f"plot {p.file}: {name!r} is not a swept parameter"
+                    raise SpecCheckError(f"plots[{i}].{key}", name, reason)
+            for j, y in enumerate(p.y):
                 if y not in self.outputs:
-                    raise ValueError(f"plot {p.file}: {y!r} is not among the outputs")
+                    reason = f"plot {p.file}: {y!r} is not among the outputs"
+                    raise SpecCheckError(f"plots[{i}].y[{j}]", y, reason)
         return self
+
+    def _where(self, name: str) -> str:
+        """Where a parameter is first given: fixed, grid or a listed point."""
+        if name in self.fixed:
+            return f"fixed.{name}"
+        if name in self.grid:
+            return f"grid.{name}"
+        i = next(i for i, p in enumerate(self.points) if name in p)
+        return f"points[{i}].{name}"
+
+
+class SpecCheckError(ValueError):
+    """A spec that fails a check across its fields: where (a path in the spec) and the value."""
+
+    def __init__(self, path: str, value: Any, reason: str) -> None:
+        super().__init__(reason)
+        self.path = path
+        self.value = value
+        self.reason = reason
 
 
 def check_parameter(evaluation: str, name: str) -> None:
@@ -179,6 +211,9 @@ def parse_sweep(doc: Any, source: str = "sweep") -> SweepSpec:
         return SweepSpec.model_validate(doc)
     except ValidationError as e:
         err = e.errors()[0]
+        cause = err.get("ctx", {}).get("error")
+        if isinstance(cause, SpecCheckError):
+            raise SweepError(cause.path, cause.value, cause.reason) from None
         path = field_path(tuple(err["loc"]), frozenset(), "(sweep)")
         raise SweepError(path, err.get("input"), err["msg"].removeprefix("Value error, ")) from None
 
@@ -197,10 +232,44 @@ def _read(path: Path) -> Any:
         text = path.read_text(encoding="utf-8")
     except OSError as e:
         raise SweepError("(file)", str(path), f"cannot read: {e.strerror}") from None
+    return load_text(text, path.name, json_only=path.suffix == ".json")
+
+
+class _NoAliasLoader(yaml.SafeLoader):
+    """YAML without aliases: a few bytes of nested aliases expand into a document too big to
+    walk, so text from the network may not use them."""
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if self.check_event(yaml.AliasEvent):
+            mark = self.peek_event().start_mark
+            raise yaml.composer.ComposerError(None, None, "aliases (*name) are not accepted", mark)
+        return super().compose_node(parent, index)
+
+
+def load_text(text: str, source: str, json_only: bool = False, aliases: bool = True) -> Any:
+    """The document of a YAML or JSON text (JSON is YAML too; ``json_only``: strict JSON;
+    ``aliases=False`` for text from elsewhere)."""
     try:
-        return json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
+        if json_only:
+            doc = json.loads(text)
+        else:
+            doc = yaml.load(text, Loader=yaml.SafeLoader if aliases else _NoAliasLoader)
+        json.dumps(doc, ensure_ascii=False, default=str).encode("utf-8")
     except (json.JSONDecodeError, yaml.YAMLError) as e:
-        raise SweepError("(file)", path.name, f"not valid YAML/JSON: {e}") from None
+        raise SweepError("(file)", source, f"not valid YAML/JSON: {e}") from None
+    except UnicodeEncodeError:  # a "\ud800" escape: no Unicode text holds a lone surrogate
+        raise SweepError("(file)", source, "holds an escaped lone surrogate: not text") from None
+    except RecursionError:
+        raise SweepError("(file)", source, "nested too deeply") from None
+    return doc
+
+
+EXAMPLES_DIR = Path(__file__).resolve().parent / "examples" / "sweeps"
+
+
+def bundled_specs() -> list[tuple[str, str]]:
+    """The seed-study specs shipped with the package: (file name, YAML text), by name."""
+    return [(p.name, p.read_text(encoding="utf-8")) for p in sorted(EXAMPLES_DIR.glob("*.yaml"))]
 
 
 def _vehicle_name(name: str, base: Path) -> str:

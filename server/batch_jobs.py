@@ -19,7 +19,7 @@ from typing import Any
 from sqlalchemy import func, select, update
 from sqlalchemy.orm import Session
 
-from missions.ensemble import ERROR, aggregate
+from missions.ensemble import CORRIDORS, ERROR, aggregate
 
 from .batch_tasks import Work
 from .dask_cluster import ClusterHandle, TaskBatch
@@ -208,12 +208,34 @@ def ensemble_members(
     return list(session.scalars(q)), int(total or 0)
 
 
-def ensemble_summary(session: Session, record: EnsembleRecord) -> dict[str, Any]:
-    """The stored aggregate, or while the ensemble runs the aggregate of the members so far."""
+def members_since(
+    session: Session, ensemble_id: int, since: int, limit: int
+) -> tuple[list[dict[str, Any]], int, int]:
+    """Up to ``limit`` members recorded after row ``since``, in the order they were recorded;
+    the total, and the cursor (row id) to ask from next. A job's one thread records its members
+    one committed row at a time, so row ids grow in the order members become visible."""
+    mine = EnsembleMemberRecord.ensemble_id == ensemble_id
+    total = session.scalar(select(func.count()).select_from(EnsembleMemberRecord).where(mine))
+    rows = session.execute(
+        select(EnsembleMemberRecord.id, EnsembleMemberRecord.result)
+        .where(mine, EnsembleMemberRecord.id > since)
+        .order_by(EnsembleMemberRecord.id)
+        .limit(limit)
+    ).all()
+    cursor = rows[-1].id if rows else since
+    return [r.result for r in rows], int(total or 0), cursor
+
+
+def ensemble_summary(
+    session: Session, record: EnsembleRecord, corridors: bool = True
+) -> dict[str, Any]:
+    """The stored aggregate, or while the ensemble runs the aggregate of the members so far;
+    without the track corridors if ``corridors`` is false."""
     if record.summary is not None:
-        return record.summary
+        kept = record.summary.items()
+        return {k: v for k, v in kept if corridors or k not in CORRIDORS}
     members, _ = ensemble_members(session, record.id)
-    return aggregate(members)
+    return aggregate(members, corridors=corridors)
 
 
 def list_page(

@@ -13,13 +13,23 @@ from datetime import datetime
 from pathlib import Path
 from typing import Annotated, Any
 
-from fastapi import APIRouter, FastAPI, Query, Request, Response
+from fastapi import APIRouter, Depends, FastAPI, Query, Request, Response
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 from sqlalchemy.orm import Session
 
 from missions.ensemble import members_csv
 from missions.perturbation import Perturbations
-from missions.sweep import SweepError, parse_sweep, prepare, rows_csv
+from missions.sweep import (
+    SweepError,
+    SweepPlan,
+    SweepSpec,
+    bundled_specs,
+    load_text,
+    parse_sweep,
+    prepare,
+    rows_csv,
+    sweep_points,
+)
 from missions.sweep_plot import plot_sweep
 from sim_core.errors import GlideStationError
 
@@ -31,12 +41,23 @@ from .batch_jobs import (
     get_ensemble,
     get_sweep,
     list_page,
+    members_since,
 )
 from .batch_tasks import ensemble_work, sweep_work
 from .dask_cluster import ClusterHandle
 from .db.models import EnsembleRecord, SweepRecord
-from .problems import NOT_FOUND, ApiProblem, input_problem
-from .routes import API_PREFIX, READ, WRITE, Db, Offset, RowId, _catalogue, _custom
+from .problems import INVALID, NOT_FOUND, ApiProblem, input_problem
+from .routes import (
+    API_PREFIX,
+    READ,
+    WRITE,
+    Db,
+    Offset,
+    RowId,
+    _catalogue,
+    _custom,
+    raw_body,
+)
 from .schemas import ROW_ID_MAX
 from .settings import Settings
 
@@ -98,6 +119,9 @@ class SweepStart(BaseModel):
 class SweepOut(Progress):
     name: str
     evaluate: str
+    parameters: list[str] = Field(description="the swept parameters (grid and listed points)")
+    outputs: list[str]
+    plots: list[dict[str, Any]] = Field(description="the figures the spec declares")
 
 
 class SweepPage(BaseModel):
@@ -105,6 +129,28 @@ class SweepPage(BaseModel):
     total: int
     limit: int
     offset: int
+
+
+class SweepCheck(BaseModel):
+    """A spec as the server reads it, and what starting it would evaluate."""
+
+    spec: dict[str, Any] = Field(description="the spec as a document, ready for POST /sweeps")
+    name: str
+    title: str
+    evaluate: str
+    points: int = Field(description="how many points it evaluates")
+    parameters: list[str] = Field(description="the swept parameters (grid and listed points)")
+    outputs: list[str]
+    figures: list[str] = Field(description="the PNG figures it declares")
+
+
+class SweepExample(SweepCheck):
+    file: str
+    text: str = Field(description="the spec file as shipped (YAML, with its comments)")
+
+
+class SweepExamples(BaseModel):
+    items: list[SweepExample]
 
 
 def _jobs(request: Request) -> BatchJobs:
@@ -126,8 +172,17 @@ def _ensemble_out(r: EnsembleRecord) -> EnsembleOut:
     )  # fmt: skip
 
 
+def _swept(grid: dict[str, Any], points: list[dict[str, Any]]) -> list[str]:
+    return list(dict.fromkeys([*grid, *(k for p in points for k in p)]))
+
+
 def _sweep_out(r: SweepRecord) -> SweepOut:
-    return SweepOut(**_progress(r, r.points), name=r.name, evaluate=r.spec["evaluate"])
+    spec = r.spec
+    return SweepOut(
+        **_progress(r, r.points), name=r.name, evaluate=spec["evaluate"],
+        parameters=_swept(spec.get("grid", {}), spec.get("points", [])),
+        outputs=spec["outputs"], plots=spec.get("plots", []),
+    )  # fmt: skip
 
 
 Limit = Annotated[int, Query(ge=1, le=500)]
@@ -184,22 +239,41 @@ def get_ensemble_status(session: Db, ensemble_id: RowId) -> EnsembleOut:
 
 
 @router.get("/ensembles/{ensemble_id}/results", dependencies=READ, tags=["ensembles"])
-def get_ensemble_results(session: Db, ensemble_id: RowId) -> dict:
+def get_ensemble_results(session: Db, ensemble_id: RowId, corridors: bool = True) -> dict:
     """Distributions over the members finished so far: arrival per waypoint, duration, energy,
-    dives, abort rate and reasons, docking, and the track corridors (over time, per leg)."""
+    dives, abort rate and reasons, docking, and the track corridors (over time, per leg;
+    ``corridors=false`` leaves them out, which keeps the answer small and quick)."""
     record = get_ensemble(session, ensemble_id)
+    summary = ensemble_summary(session, record, corridors)
     return {"ensemble": _ensemble_out(record).model_dump(mode="json"),
-            "summary": services.finite(ensemble_summary(session, record))}  # fmt: skip
+            "summary": services.finite(summary)}  # fmt: skip
 
 
 @router.get("/ensembles/{ensemble_id}/members", dependencies=READ, tags=["ensembles"])
 def get_ensemble_members(
-    session: Db, ensemble_id: RowId, limit: Limit = 50, offset: Offset = 0
+    session: Db,
+    ensemble_id: RowId,
+    limit: Limit = 50,
+    offset: Offset = 0,
+    since: Annotated[int | None, Query(ge=0, le=ROW_ID_MAX)] = None,
+    track: bool = True,
 ) -> dict:
-    """The finished members by index: scalars, draws, arrivals, track, or the error."""
+    """The finished members by index: scalars, draws, arrivals, track, or the error.
+
+    ``since``: only the members recorded after that ``cursor`` of an earlier answer, in the
+    order they finished (``offset`` is then ignored), so that following a running ensemble
+    costs only its new members; ``cursor`` is where the next call takes up. ``track=false``
+    leaves out each member's track (most of its size)."""
     get_ensemble(session, ensemble_id)
-    items, total = ensemble_members(session, ensemble_id, limit, offset)
-    return {"items": services.finite(items), "total": total, "limit": limit, "offset": offset}
+    if since is None:
+        items, total = ensemble_members(session, ensemble_id, limit, offset)
+        cursor = None
+    else:
+        items, total, cursor = members_since(session, ensemble_id, since, limit)
+    if not track:
+        items = [{k: v for k, v in m.items() if k != "track"} for m in items]
+    return {"items": services.finite(items), "total": total, "limit": limit, "offset": offset,
+            "cursor": cursor}  # fmt: skip
 
 
 CSV = {200: {"content": {"text/csv": {"schema": {"type": "string"}}}}}
@@ -262,16 +336,69 @@ def _sweep_vehicle(request: Request, session: Session, name: str) -> dict[str, A
     return vehicle.spec.model_dump(mode="json", by_alias=True, exclude_none=True)
 
 
-@router.post("/sweeps", status_code=201, dependencies=WRITE, tags=["sweeps"])
-def start_sweep(request: Request, response: Response, session: Db, body: SweepStart) -> SweepOut:
-    """Evaluate every point of a sweep spec on the Dask cluster."""
+def _prepared(request: Request, session: Session, doc: Any) -> tuple[SweepSpec, SweepPlan]:
+    """A spec document checked and its vehicles loaded, or a 422 naming the bad field."""
     try:
-        spec = parse_sweep(body.spec)
+        spec = parse_sweep(doc)
         if isinstance(spec.mission, str):
             raise SweepError("spec.mission", spec.mission, "give the mission as a document")
         plan = prepare(spec, vehicle_document=lambda n: _sweep_vehicle(request, session, n))
     except GlideStationError as e:
         raise input_problem(e, "Invalid sweep") from None
+    return spec, plan
+
+
+def _check(spec: SweepSpec, doc: dict[str, Any]) -> dict[str, Any]:
+    return {
+        "spec": doc, "name": spec.name, "title": spec.title, "evaluate": spec.evaluate,
+        "points": len(sweep_points(spec)), "parameters": _swept(spec.grid, spec.points),
+        "outputs": spec.outputs, "figures": [p.file for p in spec.plots],
+    }  # fmt: skip
+
+
+SPEC_TEXT_BODY = {
+    "requestBody": {
+        "required": True,
+        "content": {
+            "application/yaml": {"schema": {"type": "string"}},
+            "application/json": {"schema": {"type": "object"}},
+            "text/plain": {"schema": {"type": "string"}},
+        },
+    }
+}
+
+
+@router.get("/sweeps/examples", dependencies=READ, tags=["sweeps"])
+def list_sweep_examples() -> SweepExamples:
+    """The seed-study specs shipped with the server, as YAML text and as documents."""
+    items = []
+    for file, text in bundled_specs():
+        doc = load_text(text, file)
+        items.append(SweepExample(file=file, text=text, **_check(parse_sweep(doc, file), doc)))
+    return SweepExamples(items=items)
+
+
+@router.post("/sweeps/check", dependencies=READ, tags=["sweeps"], openapi_extra=SPEC_TEXT_BODY)
+def check_sweep(
+    request: Request, session: Db, body: Annotated[bytes, Depends(raw_body)]
+) -> SweepCheck:
+    """A sweep spec as YAML or JSON text, checked as ``POST /sweeps`` would check it (it
+    stores and starts nothing): the spec as a document and how many points it has, or 422."""
+    try:
+        doc = load_text(body.decode("utf-8-sig"), "spec", aliases=False)
+    except UnicodeDecodeError as e:
+        raise ApiProblem(422, f"the spec is not UTF-8 text (byte {e.start})", type_=INVALID,
+                         title="Invalid sweep") from None  # fmt: skip
+    except GlideStationError as e:
+        raise input_problem(e, "Invalid sweep") from None
+    spec, _ = _prepared(request, session, doc)
+    return SweepCheck(**_check(spec, doc))
+
+
+@router.post("/sweeps", status_code=201, dependencies=WRITE, tags=["sweeps"])
+def start_sweep(request: Request, response: Response, session: Db, body: SweepStart) -> SweepOut:
+    """Evaluate every point of a sweep spec on the Dask cluster."""
+    spec, plan = _prepared(request, session, body.spec)
     work = sweep_work(plan)
     stored = {**body.spec, "vehicles": plan.vehicles}
     record = SweepRecord(name=spec.name, spec=stored, points=len(work), status="queued",

@@ -313,12 +313,12 @@ def test_a_point_that_fails_is_reported_not_raised() -> None:
     ("doc", "where", "reason"),
     [
         ({"evaluate": "steady_glide", "vehicle": "slocum", "grid": {"pitch": [1]},
-          "outputs": ["speed_mps"]}, "(sweep)", "parameter 'pitch'"),
+          "outputs": ["speed_mps"]}, "grid.pitch", "parameter 'pitch'"),
         ({"evaluate": "steady_glide", "vehicle": "slocum", "outputs": ["turn_radius_m"]},
-         "(sweep)", "output 'turn_radius_m'"),
-        ({"evaluate": "mission", "outputs": ["duration_s"]}, "(sweep)", "needs a mission"),
+         "outputs[0]", "output 'turn_radius_m'"),
+        ({"evaluate": "mission", "outputs": ["duration_s"]}, "mission", "needs a mission"),
         ({"evaluate": "steady_glide", "vehicle": "slocum", "grid": {"pitch_deg": []},
-          "outputs": ["speed_mps"]}, "(sweep)", "grid.pitch_deg"),
+          "outputs": ["speed_mps"]}, "grid.pitch_deg", "needs at least one value"),
         ({"evaluate": "warp", "vehicle": "slocum", "outputs": ["x"]}, "evaluate", "Input should"),
     ],
 )  # fmt: skip

@@ -211,7 +211,7 @@ def test_sweep_through_the_api(http: httpx.Client) -> None:
                               "outputs": ["duration_s"]}}, "spec.mission"),
         ("/sweeps", {"spec": {"name": "x", "evaluate": "steady_glide", "vehicle": "slocum",
                               "points": [{"vehicle": {"a": 1}}], "outputs": ["speed_mps"]}},
-         "(sweep)"),
+         "points[0].vehicle"),
         ("/sweeps", {"spec": {"name": "x", "evaluate": "steady_glide", "vehicle": "/etc/passwd",
                               "outputs": ["speed_mps"]}}, "vehicle"),
     ],

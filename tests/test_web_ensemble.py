@@ -82,6 +82,11 @@ def test_ensemble_from_the_page_progress_results_and_downloads(
     expect(page.locator("#ensemble-status")).to_have_text("completed")
     expect(page.locator(PROGRESS)).to_have_attribute("data-done", "5")
     assert seen == sorted(seen) and seen[-1] <= 5, seen
+    # while it ran the page asked only for the members new since its last call, without tracks
+    follows = [u for u in watched.requests if "/members?" in u]
+    assert follows and all("since=" in u and "track=false" in u for u in follows), follows
+    results = [u for u in watched.requests if u.split("?")[0].endswith("/results")]
+    assert results and all("corridors=false" in u for u in results), results
 
     listed = api(server, "GET", "/ensembles").json()["items"]
     ours = [e for e in listed if e["mission_id"] == mission["id"]]

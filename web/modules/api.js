@@ -99,12 +99,23 @@ export const post = (path, json, opts = {}) => request("POST", path, { ...opts, 
 export const put = (path, json, opts = {}) => request("PUT", path, { ...opts, json });
 export const del = (path, opts) => request("DELETE", path, opts);
 
-/** Fetch a file from a GET endpoint (with the token) and hand it to the browser to save. */
-export async function downloadFile(path, query = {}) {
+/** A GET endpoint's file, fetched with the token; an error answer as ApiError. */
+async function fetchFile(path, query) {
   const response = await fetch(fileUrl(path, query), {
     headers: getToken() ? { Authorization: `Bearer ${getToken()}` } : {},
   });
   if (!response.ok) await answer(response);
+  return response;
+}
+
+/** A GET endpoint's file as an object URL (an image the page shows); revoke it when done. */
+export async function objectUrl(path, query = {}) {
+  return URL.createObjectURL(await (await fetchFile(path, query)).blob());
+}
+
+/** Fetch a file from a GET endpoint (with the token) and hand it to the browser to save. */
+export async function downloadFile(path, query = {}) {
+  const response = await fetchFile(path, query);
   const disposition = response.headers.get("content-disposition") || "";
   const name = disposition.match(/filename="([^"]+)"/)?.[1] || path.split("/").pop();
   const url = URL.createObjectURL(await response.blob());

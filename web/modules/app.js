@@ -1,7 +1,7 @@
 // The planner page: wires the draft, the plan view, the editors, the prediction, the mission
-// list, import/export, ensembles, MAVLink endpoints and the monitor together. Views follow the URL
-// fragment: #mission=<id> opens a stored mission, #ensemble=<mission id>[&id=<ensemble id>] its
-// ensembles, #run=<id> the monitor of a run.
+// list, import/export, ensembles, sweeps, MAVLink endpoints and the monitor together. Views follow
+// the URL fragment: #mission=<id> opens a stored mission, #ensemble=<mission id>[&id=<ensemble id>]
+// its ensembles, #sweeps[=<sweep id>] the sweeps, #run=<id> the monitor of a run.
 
 import { ApiError, adoptFragmentToken, get, getToken, post, put, setToken, setUnauthorizedHandler } from "./api.js";
 import { behaviourChips, behaviourEditor } from "./behaviour_list.js";
@@ -14,6 +14,7 @@ import { MissionList } from "./mission_list.js";
 import { Monitor } from "./monitor.js";
 import { PlanView } from "./plan_view.js";
 import { Prediction } from "./prediction.js";
+import { SweepPanel } from "./sweep_panel.js";
 import { FORMATS, exportMission, guessFormat, importFile } from "./transfer.js";
 import { duration, el, fill, toast } from "./ui.js";
 import { VehiclePicker } from "./vehicle_picker.js";
@@ -28,6 +29,7 @@ const planView = new PlanView($("#plan"), draft);
 const prediction = new Prediction($("#prediction"), draft);
 const monitor = new Monitor($("#monitor"));
 const ensembles = new EnsemblePanel($("#ensemble"), draft, { save });
+const sweeps = new SweepPanel($("#sweeps"));
 new MissionMavlink($("#mavlink-menu"), draft);
 const sidebar = $("#sidebar");
 const vehicleBox = el("div", { class: "vehicle-box" });
@@ -266,6 +268,8 @@ function showView(name) {
   $("#planner").hidden = name !== "planner";
   $("#monitor").hidden = name !== "monitor";
   $("#ensemble").hidden = name !== "ensemble";
+  $("#sweeps").hidden = name !== "sweeps";
+  $("#show-sweeps").classList.toggle("active", name === "sweeps");
   $("#show-planner").classList.toggle("active", name === "planner");
   $("#show-ensemble").classList.toggle("active", name === "ensemble");
   $("#show-monitor").classList.toggle("active", name === "monitor");
@@ -282,10 +286,18 @@ async function route() {
     showView("monitor");
     planView.track = [];
     ensembles.close();
+    sweeps.close();
     await monitor.open(lastRun);
     return;
   }
   monitor.close();
+  if (params.has("sweeps")) {
+    ensembles.close();
+    showView("sweeps");
+    await sweeps.open(Number(params.get("sweeps")) || null);
+    return;
+  }
+  sweeps.close();
   if (params.has("ensemble")) {
     const missionId = Number(params.get("ensemble"));
     if (missionId && missionId !== draft.id) await openMission(missionId);
@@ -354,6 +366,9 @@ $("#show-ensemble").addEventListener("click", () => {
   }
   showView("ensemble"); // a new mission: starting the ensemble saves it
   ensembles.open();
+});
+$("#show-sweeps").addEventListener("click", () => {
+  location.hash = sweeps.sweep ? `sweeps=${sweeps.sweep.id}` : "sweeps";
 });
 $("#show-monitor").addEventListener("click", () => {
   if (lastRun) location.hash = `run=${lastRun}`;

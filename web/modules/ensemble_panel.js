@@ -3,16 +3,14 @@
 // arrival per waypoint, duration, energy and dives, aborts, docking, failed members, downloads —
 // and the mission's past ensembles to reopen.
 
-import { ApiError, downloadFile, fileUrl, get, post } from "./api.js";
+import { ApiError, get, post } from "./api.js";
+import { JobFollower, downloadLink, jobBar, showProgress, when } from "./batch_view.js";
 import { field, section } from "./fields.js";
 import { showIssues } from "./field_errors.js";
 import { getPath, setPath } from "./mission_store.js";
 import { Histogram, PercentileChart } from "./plots.js";
 import { duration, el, energy, fill, percent, toast } from "./ui.js";
 
-const POLL_MS = 700;
-const RESULTS_EVERY_MS = 2500; // the members' results while it runs: all of them, each time
-const FINISHED = new Set(["completed", "cancelled", "failed", "interrupted"]);
 const PAGE = 500; // the API's largest page
 
 // A spread is a normal distribution about the nominal value; the pilot gives its std.
@@ -93,7 +91,8 @@ export class EnsemblePanel {
     this.history = root.querySelector("#ensemble-history");
     this.request = new EnsembleRequest();
     this.ensemble = null;
-    this.timer = null;
+    this.follower = null;
+    this.members = { id: null, cursor: 0, items: [] }; // those fetched so far, and from where on
   }
 
   /** Show the panel for the draft's mission, and ensemble `ensembleId` if given. */
@@ -105,8 +104,8 @@ export class EnsemblePanel {
   }
 
   close() {
-    clearTimeout(this.timer);
-    this.timer = null;
+    this.follower?.stop();
+    this.follower = null;
   }
 
   renderForm() {
@@ -185,33 +184,15 @@ export class EnsemblePanel {
     }
     this.ensemble = ensemble;
     this.renderShell(ensemble);
-    await this.poll();
-  }
-
-  async poll() {
-    const id = this.ensemble.id;
-    try {
-      const ensemble = await get(`/ensembles/${id}`);
-      if (this.ensemble?.id !== id) return;
-      const ended = FINISHED.has(ensemble.status);
-      this.ensemble = ensemble;
-      this.setProgress(ensemble);
-      const stale = ensemble.done !== this.resultsDone && Date.now() - this.loadedAt > RESULTS_EVERY_MS;
-      // while it runs now and then, and once more with every member in when it has ended
-      if (ended ? !this.finalShown : this.resultsDone === undefined || stale) {
-        this.finalShown = ended;
-        this.resultsDone = ensemble.done;
-        this.loadedAt = Date.now();
-        await this.loadResults(id);
-      }
-      if (ended) {
-        this.refreshHistory();
-        return;
-      }
-    } catch (e) {
-      toast(`Ensemble ${id}: ${e.message}`, "error");
-    }
-    if (this.ensemble?.id === id) this.timer = setTimeout(() => this.poll(), POLL_MS);
+    this.follower = new JobFollower(`/ensembles/${id}`, `Ensemble ${id}`, {
+      status: (e) => {
+        this.ensemble = e;
+        this.setProgress(e);
+      },
+      results: () => this.loadResults(id),
+      ended: () => this.refreshHistory(),
+    });
+    await this.follower.start();
   }
 
   clearResults() {
@@ -221,42 +202,15 @@ export class EnsemblePanel {
   }
 
   renderShell(e) {
-    this.finalShown = false;
-    this.resultsDone = undefined;
-    const downloads = [["members.csv", "members.csv"], ["ensemble.nc", "ensemble.nc"]].map(([label, file]) => {
-      const path = `/ensembles/${e.id}/${file}`;
-      return el("a", {
-        class: "button", href: fileUrl(path), download: "", dataset: { file },
-        // through fetch, so that the token goes too when reads need it
-        onclick: (ev) => {
-          ev.preventDefault();
-          downloadFile(path).catch((err) => toast(`${label}: ${err.message}`, "error"));
-        },
-      }, label);
-    });
+    const downloads = ["members.csv", "ensemble.nc"].map((file) => downloadLink(`/ensembles/${e.id}/${file}`, file, file));
     fill(this.results,
-      el("div", { class: "run-bar ensemble-bar" },
-        el("div", { class: "run-title" }, `Ensemble ${e.id} · ${e.mission_name}`),
-        el("span", { class: "badge", id: "ensemble-status" }, e.status),
-        el("div", { class: "run-progress" },
-          el("progress", { id: "ensemble-progress", max: "1", value: "0" }),
-          el("span", { class: "muted", id: "ensemble-progress-text" })),
-        el("button", { class: "danger", id: "ensemble-cancel", onclick: () => this.cancel() }, "Cancel"),
-        el("div", { class: "downloads" }, downloads)),
+      jobBar("ensemble", `Ensemble ${e.id} · ${e.mission_name}`, () => this.cancel(), downloads),
       el("div", { class: "ensemble-body", id: "ensemble-summary" }));
+    this.setProgress(e);
   }
 
   setProgress(e) {
-    const bar = this.results.querySelector("#ensemble-progress");
-    bar.value = e.progress;
-    bar.dataset.done = e.done;
-    this.results.querySelector("#ensemble-progress-text").textContent =
-      `${e.done} / ${e.total} done${e.failed ? ` · ${e.failed} failed` : ""} · ${percent(e.progress)}`;
-    const badge = this.results.querySelector("#ensemble-status");
-    badge.textContent = e.status;
-    badge.className = `badge status-${e.status}`;
-    badge.title = e.reason || "";
-    this.results.querySelector("#ensemble-cancel").disabled = FINISHED.has(e.status);
+    showProgress(this.results, "ensemble", e);
   }
 
   async cancel() {
@@ -268,18 +222,22 @@ export class EnsemblePanel {
     }
   }
 
-  /** All the finished members (their values feed the histograms). */
-  async members(id) {
-    const out = [];
-    for (let offset = 0; ; offset += PAGE) {
-      const page = await get(`/ensembles/${id}/members`, { query: { limit: PAGE, offset } });
-      out.push(...page.items);
-      if (out.length >= page.total || !page.items.length) return out;
+  /** All the finished members (their values feed the histograms): only those finished since
+   * the last call are fetched. */
+  async finishedMembers(id) {
+    if (this.members.id !== id) this.members = { id, cursor: 0, items: [] };
+    const known = this.members;
+    for (;;) {
+      const page = await get(`/ensembles/${id}/members`, { query: { since: known.cursor, limit: PAGE, track: false } });
+      known.items.push(...page.items);
+      known.cursor = page.cursor;
+      if (page.items.length < PAGE) return known.items;
     }
   }
 
   async loadResults(id) {
-    const [{ summary }, members] = await Promise.all([get(`/ensembles/${id}/results`), this.members(id)]);
+    const [{ summary }, members] = await Promise.all([
+      get(`/ensembles/${id}/results`, { query: { corridors: false } }), this.finishedMembers(id)]);
     if (this.ensemble?.id !== id) return;
     this.renderResults(summary, members);
   }
@@ -385,9 +343,3 @@ function scaled(st, k) {
   return Object.fromEntries(Object.entries(st).map(([key, v]) => [key, key === "n" || !Number.isFinite(v) ? v : v * k]));
 }
 
-/** A timestamp as "12-13 14:05" in the browser's time zone. */
-function when(iso) {
-  const d = new Date(iso);
-  const two = (n) => String(n).padStart(2, "0");
-  return `${two(d.getMonth() + 1)}-${two(d.getDate())} ${two(d.getHours())}:${two(d.getMinutes())}`;
-}

@@ -296,3 +296,86 @@ export class PercentileChart {
     g.lineWidth = 1;
   }
 }
+
+const SERIES_COLOURS = ["#0b3d91", "#e08a00", "#00897b", "#6a1b9a", "#c62828", "#5d7b1f", "#8d6e63", "#1e88e5"];
+
+/** One quantity against another: `series` is [{label, points: [[x, y], …]}], a line through
+ * each series' points in x order, a dot on each point. An x that is not a number (a vehicle
+ * name) is a category, placed in the order it first appears. */
+export class XYChart {
+  constructor({ title, unit = "", xLabel = "", series }) {
+    Object.assign(this, { xLabel, series });
+    const { node, canvas } = figure(title, unit, "xy", () => this.draw());
+    Object.assign(this, { node, canvas });
+    node.dataset.plot = title;
+    node.dataset.points = series.reduce((n, s) => n + s.points.length, 0);
+    if (series.length > 1) {
+      node.append(el("div", { class: "legend" }, series.map((s, i) =>
+        el("span", {}, el("i", { style: `background:${SERIES_COLOURS[i % SERIES_COLOURS.length]}` }), s.label))));
+    }
+  }
+
+  draw() {
+    const paper = blankCanvas(this.canvas);
+    if (!paper) return;
+    const { g, w, h } = paper;
+    const [left, bottom, top, right] = [52, 30, 8, 12];
+    const pw = w - left - right;
+    const ph = h - bottom - top;
+    const points = this.series.flatMap((s) => s.points).filter(([, y]) => Number.isFinite(y));
+    g.fillStyle = "#6b7785";
+    if (!points.length) {
+      g.fillText("no points evaluated yet", left + 6, top + ph / 2);
+      return;
+    }
+    const categorical = points.some(([x]) => typeof x !== "number");
+    const categories = categorical ? [...new Set(points.map(([x]) => String(x)))] : [];
+    const xv = (x) => (categorical ? categories.indexOf(String(x)) : x);
+    let [x0, x1] = categorical ? [-0.5, categories.length - 0.5] : [Math.min(...points.map(([x]) => x)), Math.max(...points.map(([x]) => x))];
+    if (x1 - x0 < 1e-12) [x0, x1] = [x0 - 1, x1 + 1];
+    let [y0, y1] = [Math.min(...points.map(([, y]) => y)), Math.max(...points.map(([, y]) => y))];
+    if (y1 - y0 < 1e-12) [y0, y1] = [y0 - Math.max(1e-6, Math.abs(y0) * 0.05), y1 + Math.max(1e-6, Math.abs(y1) * 0.05)];
+    const pad = (y1 - y0) * 0.06;
+    [y0, y1] = [y0 - pad, y1 + pad];
+    const x = (v) => left + ((xv(v) - x0) / (x1 - x0)) * pw;
+    const y = (v) => top + ((y1 - v) / (y1 - y0)) * ph;
+    g.strokeStyle = "#e6eaef";
+    const yStep = niceStep((y1 - y0) / 5);
+    const digits = (step) => Math.max(0, Math.min(4, Math.ceil(-Math.log10(step))));
+    for (const v of ticks(y0, y1, 5)) {
+      g.beginPath();
+      g.moveTo(left, Math.round(y(v)) + 0.5);
+      g.lineTo(left + pw, Math.round(y(v)) + 0.5);
+      g.stroke();
+      const text = v.toFixed(digits(yStep));
+      g.fillText(text, left - 4 - g.measureText(text).width, y(v) + 3);
+    }
+    const xMarks = categorical ? categories : ticks(x0, x1, 6);
+    const xStep = categorical ? 1 : niceStep((x1 - x0) / 6);
+    for (const v of xMarks) {
+      g.beginPath();
+      g.moveTo(Math.round(x(v)) + 0.5, top);
+      g.lineTo(Math.round(x(v)) + 0.5, top + ph);
+      g.stroke();
+    }
+    bottomAxis(g, xMarks, x, (v) => (categorical ? v : v.toFixed(digits(xStep))), { left, w, h: h - 12 });
+    const lw = g.measureText(this.xLabel).width;
+    g.fillText(this.xLabel, left + (pw - lw) / 2, h - 3);
+    this.series.forEach((s, i) => {
+      const colour = SERIES_COLOURS[i % SERIES_COLOURS.length];
+      const pts = s.points.filter(([, v]) => Number.isFinite(v)).sort((a, b) => xv(a[0]) - xv(b[0]));
+      g.strokeStyle = colour;
+      g.fillStyle = colour;
+      g.lineWidth = 1.5;
+      g.beginPath();
+      pts.forEach(([px, py], j) => (j ? g.lineTo(x(px), y(py)) : g.moveTo(x(px), y(py))));
+      g.stroke();
+      for (const [px, py] of pts) {
+        g.beginPath();
+        g.arc(x(px), y(py), 2.5, 0, 2 * Math.PI);
+        g.fill();
+      }
+    });
+    g.lineWidth = 1;
+  }
+}
