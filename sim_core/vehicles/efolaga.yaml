@@ -167,6 +167,13 @@ battery:
 limits:
   max_depth_m: {value: 80.0, source: "calabro2012, Table 1.1: diving scope 0-80 m (break point 100 m; ballast rated to 60 m, Table 1.2)"}
   propelled_speed_mps: {value: [1.0, 2.0], source: "calabro2012, sec. 1.3 (1-2 m/s) and Table 1.1 (2 m/s)"}
+control:
+  period_s: {value: 1.0, source: "estimated: a 1 s autopilot cycle over the jets and ballast; the thesis commands its actuators bang-bang at Ts = 0.1 s (calabro2012, sec. 1.2), which the actuator models here smooth"}
+  physics_dt_s: {value: 0.1, source: "estimated: the jets' 0.3 s time constant and the finless hull's Munk instability (about 0.8 1/s at 2 m/s) want a short step"}
+  pitch_kp: {value: 0.5, source: "estimated: the controller's normalised pitch gains (1 = the steady glide's own dx/dθ), tuned in simulation on the reference missions"}
+  pitch_ki: {value: 0.02, source: "estimated: as pitch_kp"}
+  pitch_kd: {value: 4.0, source: "estimated: as pitch_kp; damps the pitch swing at inflections"}
+  speed_rate_per_s: {value: 0.2, source: "estimated: propelled speed errors close in about 5 s"}
 headline: >
   Full thrust (8.33 N) drives the trimmed vehicle level at 2 m/s (Table 1.1) with the jets
   holding pitch and heading: the finless hull is unstable in both at speed (Munk moment, about

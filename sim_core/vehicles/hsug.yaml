@@ -99,6 +99,13 @@ battery:
 limits:
   max_depth_m: {value: 100.0, source: "estimated: no rating stated; the paper's speed simulation is for 100 m depth (§2.3)"}
   glide_speed_mps: {value: [0.3, 1.3], source: "estimated: horizontal speeds of this model from small buoyancy up to the 3 L design case"}
+control:
+  period_s: {value: 1.0, source: "estimated: a 1 s cycle, short against the pool test's 8 s piston lag (seed 003)"}
+  physics_dt_s: {value: 0.1, source: "estimated: the small hull's pitch and roll respond within seconds in the 2.7 m pool"}
+  pitch_kp: {value: 0.5, source: "estimated: the controller's normalised pitch gains (1 = the steady glide's own dx/dθ), tuned in simulation on the reference missions"}
+  pitch_ki: {value: 0.02, source: "estimated: as pitch_kp"}
+  pitch_kd: {value: 4.0, source: "estimated: as pitch_kp; damps the pitch swing at inflections"}
+  speed_rate_per_s: {value: 0.2, source: "estimated: propelled speed errors close in about 5 s"}
 headline: >
   With 3 L of net buoyancy the horizontal speed peaks at about 36° pitch and is 1.285 m/s at 35°
   (the paper's 2.5 kn at 35°, §2.3, §4.1). 1000 mL at 20° pitch descends at 0.246 m/s against

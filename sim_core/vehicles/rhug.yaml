@@ -125,6 +125,13 @@ battery:
   capacity_j: {value: 2.16e6, source: "estimated: three battery places (RHUG paper, Sec. II.1) of about 200 Wh each"}
 limits:
   max_depth_m: {value: 100.0, source: "estimated: not given; a shallow coastal class assumed (the sea trial of Sec. III switched from dive to climb at 2 m)"}
+control:
+  period_s: {value: 1.0, source: "estimated: a 1 s cycle, short against the sea trial's piston stroke and the pitch swing through -5° (seed 001)"}
+  physics_dt_s: {value: 0.1, source: "estimated: the ray-type hull's pitch mode responds within a few seconds"}
+  pitch_kp: {value: 0.5, source: "estimated: the controller's normalised pitch gains (1 = the steady glide's own dx/dθ), tuned in simulation on the reference missions"}
+  pitch_ki: {value: 0.02, source: "estimated: as pitch_kp"}
+  pitch_kd: {value: 4.0, source: "estimated: as pitch_kp; damps the pitch swing at inflections"}
+  speed_rate_per_s: {value: 0.2, source: "estimated: propelled speed errors close in about 5 s"}
 headline: >
   Tank descent (Fig. 6): with the mass set to hold -16 deg at rest and both pistons driven 0 to
   -45 mm from t = 5 s, the model sinks as soon as the net buoyancy goes negative, moves forward,

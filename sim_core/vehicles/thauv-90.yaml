@@ -139,6 +139,13 @@ limits:
   max_depth_m: {value: 200.0, source: "estimated"}
   glide_speed_mps: {value: [0.2, 0.8], source: "estimated"}
   propelled_speed_mps: {value: [0.5, 1.5], source: "estimated: two 10 N thrusters against K_D0 = 7"}
+control:
+  period_s: {value: 1.0, source: "estimated: a 1 s cycle for depth keeping on the elevators and the spirals of the four-stage mission (seed 002)"}
+  physics_dt_s: {value: 0.1, source: "estimated: the elevators' and thrusters' fast response at cruise speed"}
+  pitch_kp: {value: 0.5, source: "estimated: the controller's normalised pitch gains (1 = the steady glide's own dx/dθ), tuned in simulation on the reference missions"}
+  pitch_ki: {value: 0.02, source: "estimated: as pitch_kp"}
+  pitch_kd: {value: 4.0, source: "estimated: as pitch_kp; damps the pitch swing at inflections"}
+  speed_rate_per_s: {value: 0.2, source: "estimated: propelled speed errors close in about 5 s"}
 headline: >
   Paper: with the same buoyancy and elevator deflection, the wider elevator gives the larger pitch,
   glide speed and depth; doubling the deflection raises all three. Model (net buoyancy -0.5 kg):

@@ -104,6 +104,13 @@ limits:
   glide_speed_mps: {value: [0.25, 0.4], source: "Hybrid glider for underwater docking paper, Table I: glider mode 0.25-0.4 m/s"}
   propelled_speed_mps: {value: [0.3, 0.9], source: "Hybrid glider for underwater docking paper, Table I: AUV mode 0.3-0.9 m/s"}
   min_turn_radius_m: {value: 9.0, source: "Hybrid glider for underwater docking paper, Sec. V: about 9 m from pool turning tests"}
+control:
+  period_s: {value: 1.0, source: "estimated: a 1 s cycle for the USBL-homing dock approach (fixes at the mission's update rate) and the glide legs"}
+  physics_dt_s: {value: 0.1, source: "estimated: the rotatable thruster's mount and the propelled approach at 0.5-0.8 m/s"}
+  pitch_kp: {value: 0.5, source: "estimated: the controller's normalised pitch gains (1 = the steady glide's own dx/dθ), tuned in simulation on the reference missions"}
+  pitch_ki: {value: 0.02, source: "estimated: as pitch_kp"}
+  pitch_kd: {value: 4.0, source: "estimated: as pitch_kp; damps the pitch swing at inflections"}
+  speed_rate_per_s: {value: 0.2, source: "estimated: propelled speed errors close in about 5 s"}
 headline: >
   Glider mode: steady glides at 20-30 deg pitch with 0.10-0.15 kg net buoyancy (estimated usual
   settings) fly at 0.27-0.39 m/s, inside the published 0.25-0.4 m/s. AUV mode: neutral level
