@@ -26,6 +26,12 @@ class YoBehaviour(Behaviour):
         h = self.spec.heading_deg
         self.heading = math.radians(h) if h is not None else ctx.nav.yaw_rad
 
+    def retune(self, ctx: Context, spec: Yo) -> None:
+        """A changed spec for the behaviour in flight: the new profile from now on."""
+        self.spec = spec
+        if self.cycle is not None:
+            self.cycle.retune(ctx, spec.profile)
+
     def step(self, ctx: Context) -> Setpoint | None:
         assert self.cycle is not None
         sp, self.at_top = self.cycle.step(ctx, self.heading)

@@ -21,11 +21,19 @@ from .base import Context
 
 class YoCycle:
     def __init__(self, ctx: Context, profile: YoProfile, powered: bool = False) -> None:
-        self.profile = profile
         self.powered = powered
         v = ctx.vehicle
         pitch = v.find_dofs("translation", 0)
         self.pitch_dof = v.dofs.index(pitch[0]) if pitch else None
+        self.retune(ctx, profile)
+        self.diving = True
+        self.turned_at = -math.inf
+        self.dive_pending = True  # logged on the first step of the dive, after any surfacing
+
+    def retune(self, ctx: Context, profile: YoProfile) -> None:
+        """Fly a changed profile from now on, in the same phase (diving or climbing)."""
+        self.profile = profile
+        v = ctx.vehicle
         rho = ctx.env.surface_density
         lo, hi = v.net_buoyancy_range_kg(rho)
         self.b = (
@@ -35,10 +43,7 @@ class YoCycle:
         self.climb_pitch = math.radians(profile.climb_pitch_deg)
         hold = profile.hold_buoyancy_until_pitch_deg
         self.hold = math.radians(hold) if hold is not None else None
-        self.diving = True
         self.swing_s = v.engine_swing_time_s(self.b, rho)
-        self.turned_at = -math.inf
-        self.dive_pending = True  # logged on the first step of the dive, after any surfacing
 
     def step(self, ctx: Context, heading: float | None) -> tuple[Setpoint, bool]:
         """Setpoint, and whether a climb just reached the top (a yo completed)."""
