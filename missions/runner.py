@@ -45,6 +45,7 @@ from .validation import ResolvedMission
 CHUNK_S = 6 * 3600.0  # simulate in pieces of this length
 ABORT_ALLOWANCE_S = 3 * 3600.0  # time given to an abort to reach the surface
 DEFAULT_CONTROL_DT = 1.0
+SAME_ORIGIN_M = 1.0  # a revision whose origin moved less than this may replace a live run's
 
 
 @dataclass
@@ -153,6 +154,75 @@ class MissionRunner:
             self.queue.pop(0)
         self.active = None
 
+    def jump(self, behaviour: int, waypoint: int = 0, item: int | None = None) -> None:
+        """Continue from behaviour ``behaviour`` (a goto from its waypoint ``waypoint``),
+        skipping or repeating what lies between. The behaviour flying now ends where it is; an
+        interrupt under way (a surfacing) finishes first. ``item`` names the target in the
+        event (a MAVLink mission item). Raises ValueError, changing nothing, for a place the
+        mission does not have or a run that is aborting or over."""
+        target = self._continue_from(behaviour, waypoint, item)
+        self.ctx.event("jump", f"jumped to {target}", **self._place(behaviour, waypoint, item))
+
+    def replace(
+        self, resolved: ResolvedMission, behaviour: int = 0, waypoint: int = 0,
+        item: int | None = None, revision: int | None = None,
+    ) -> None:  # fmt: skip
+        """Fly another revision of the mission from now on, from behaviour ``behaviour`` (a
+        goto from its waypoint ``waypoint``) as ``jump`` does. The run keeps its vehicle,
+        environment and faults; the safety limits and surfacing triggers become the new
+        revision's. Raises ValueError, changing nothing, for a revision of another vehicle or
+        origin, or a place it does not have."""
+        if resolved.vehicle.name != self.vehicle.name:
+            raise ValueError(f"the run flies {self.vehicle.name}, not {resolved.vehicle.name}")
+        here = self.resolved.frame
+        moved = math.hypot(*resolved.frame.to_local(here.lat_deg, here.lon_deg))
+        if moved > SAME_ORIGIN_M:  # the run's state is in its own local frame
+            raise ValueError(f"the revision's origin is {moved:.0f} m from the run's")
+        previous = self.resolved
+        # the state integrates in the run's frame with its own vehicle and environment objects
+        self.resolved = replace(resolved, vehicle=self.vehicle, environment=self.env)
+        try:
+            target = self._continue_from(behaviour, waypoint, item)
+        except ValueError:
+            self.resolved = previous
+            raise
+        self.ctx.resolved = self.resolved
+        self.safety.limits = resolved.mission.safety
+        self.safety.max_depth_m = resolved.max_depth_m
+        named = f"mission revision {revision}" if revision is not None else "a new mission"
+        self.ctx.event("mission_replaced", f"{named}: flying from {target}",
+                       revision=revision, **self._place(behaviour, waypoint, item))  # fmt: skip
+
+    def _continue_from(self, behaviour: int, waypoint: int, item: int | None) -> str:
+        """Make the queue the mission's behaviours from ``behaviour`` on; the target named."""
+        count = len(self.resolved.mission.behaviours)
+        if not 0 <= behaviour < count:
+            raise ValueError(f"behaviour {behaviour} is not in the mission (0 to {count - 1})")
+        if self.aborting or self.status is not None:
+            raise ValueError(f"the run is {'aborting' if self.aborting else 'over'}")
+        queue = build_behaviours(self.resolved)[behaviour:]  # fresh: nothing left from before
+        first = queue[0]
+        if isinstance(first, GotoBehaviour):
+            if not 0 <= waypoint < len(first.waypoints):
+                raise ValueError(f"waypoint {waypoint} is not in behaviours[{behaviour}] "
+                                 f"(0 to {len(first.waypoints) - 1})")  # fmt: skip
+            first.index = waypoint
+        elif waypoint != 0:
+            raise ValueError(f"behaviours[{behaviour}] is a {first.name}: it has no waypoints")
+        if self.active is not None and self.active not in self.stack:
+            self.active = None
+        self.queue = queue
+        place = f"behaviours[{behaviour}]" + (
+            f" waypoint {waypoint}" if isinstance(first, GotoBehaviour) else "")  # fmt: skip
+        return f"item {item} ({place})" if item is not None else place
+
+    @staticmethod
+    def _place(behaviour: int, waypoint: int, item: int | None) -> dict[str, Any]:
+        data: dict[str, Any] = {"behaviour": behaviour, "waypoint": waypoint}
+        if item is not None:
+            data["item"] = item
+        return data
+
     def _abort(self, reason: str) -> None:
         if self.aborting:
             return
@@ -193,14 +263,14 @@ class MissionRunner:
             return True
         return trig.every_s is not None and nav.t_s - self.ctx.last_surface_s >= trig.every_s
 
-    def __call__(self, t: float, x: np.ndarray) -> dict[str, float]:
+    def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
         started = time.perf_counter()
         try:
             return self._control(t, x)
         finally:
             self.control_wall_s += time.perf_counter() - started
 
-    def _control(self, t: float, x: np.ndarray) -> dict[str, float]:
+    def _control(self, t: float, x: np.ndarray) -> np.ndarray:
         if self.speed_factor:
             lag = (t / self.speed_factor) - (time.perf_counter() - self._wall0)
             if lag > 0:
@@ -253,7 +323,7 @@ class MissionRunner:
             cmd.update(self.safety.stuck_levels)
         self.u = self.vehicle.command_vector(cmd, self.base, check=False)
         self.setpoints.append((t, sp))
-        return cmd
+        return self.u  # the vector: the simulation need not convert the names again
 
     # the flight --------------------------------------------------------------------------------
     def run(self) -> MissionResult:

@@ -11,6 +11,9 @@ if ! command -v chromium >/dev/null || ! ls /usr/lib/postgresql/*/bin/pg_ctl >/d
 fi
 python3 -m venv .venv
 .venv/bin/pip install --quiet --disable-pip-version-check -e '.[test]'
+# MAVProxy as a real ground station in the tests; without its GUI and map extras (vtk, opencv:
+# some 650 MB), which a command-line MAVProxy does not load
+.venv/bin/pip install --quiet --disable-pip-version-check --no-deps mavproxy==1.8.75
 .venv/bin/ruff check .
 .venv/bin/ruff format --check .
 exec .venv/bin/pytest "$@"

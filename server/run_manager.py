@@ -167,7 +167,7 @@ class _ControlledRunner(MissionRunner):
             self._flushed = time.monotonic()
             self.manager.flush(self.control)
 
-    def __call__(self, t: float, x: np.ndarray) -> dict[str, float]:
+    def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
         c = self.control
         while True:
             self._pace(t)
@@ -337,6 +337,52 @@ class RunManager:
         propelled leg), hold for the surfacing triggers' GPS fix and comms, then go on."""
         c = self._control(record, "surface")
         c.edits.put(_request_surface)
+
+    def jump(
+        self, record: RunRecord, behaviour: int, waypoint: int = 0, item: int | None = None
+    ) -> bool:
+        """Continue the run from a behaviour (a goto from one of its waypoints) at its next
+        control update (``MissionRunner.jump``)."""
+        return self._change(record, "jump", lambda r: r.jump(behaviour, waypoint, item))
+
+    def replace_mission(
+        self, record: RunRecord, resolved: ResolvedMission, revision: int, behaviour: int = 0,
+        waypoint: int = 0, item: int | None = None,
+    ) -> bool:  # fmt: skip
+        """Fly another revision of the run's mission from its next control update on, from a
+        behaviour (``MissionRunner.replace``)."""
+        return self._change(
+            record, "take the new mission",
+            lambda r: r.replace(resolved, behaviour, waypoint, item, revision),
+        )  # fmt: skip
+
+    def _change(
+        self, record: RunRecord, action: str, change: Callable[[MissionRunner], None]
+    ) -> bool:
+        """Have the worker apply ``change`` at its next control update. True once it has;
+        False when it has not yet (a paused run applies it as it resumes). What the runner
+        refuses (a ValueError, the run unchanged) is a 409 naming why."""
+        c = self._control(record, action)
+        refused: queue.SimpleQueue[str | None] = queue.SimpleQueue()
+
+        def apply(runner: MissionRunner) -> None:
+            try:
+                change(runner)
+            except ValueError as e:  # refused in the worker: the run flies on as it was
+                refused.put(str(e))
+            else:
+                refused.put(None)
+
+        c.edits.put(apply)
+        if not c.go.is_set():
+            return False
+        try:
+            reason = refused.get(timeout=ACK_S)
+        except queue.Empty:
+            return False
+        if reason is not None:
+            raise ApiProblem(409, f"run {record.id} cannot {action}: {reason}", type_=CONFLICT)
+        return True
 
     def pause(self, record: RunRecord) -> None:
         c = self._control(record, "be paused")

@@ -68,6 +68,10 @@ FRAME_GLOBAL = 0  # altitude above mean sea level: the sea surface is 0
 FRAME_MISSION = 2  # not a position
 FRAME_GLOBAL_RELATIVE_ALT = 3  # altitude above home, which is at the surface
 POSITION_FRAMES = (FRAME_GLOBAL, FRAME_GLOBAL_RELATIVE_ALT)
+# the items a vehicle flies (the others are settings for them)
+NAV_COMMANDS = frozenset(
+    (Cmd.NAV_WAYPOINT, Cmd.NAV_LOITER_TIME, Cmd.NAV_LAND, Cmd.GS_SPIRAL, Cmd.GS_DOCK, Cmd.GS_YO)
+)
 POSITION_COMMANDS = frozenset(
     (Cmd.NAV_WAYPOINT, Cmd.NAV_LOITER_TIME, Cmd.NAV_LAND, Cmd.GS_DOCK, Cmd.GS_START)
 )
@@ -250,8 +254,36 @@ def _same(a: list[float], b: list[float]) -> bool:
     return all(x == y or (math.isnan(x) and math.isnan(y)) for x, y in zip(a, b, strict=True))
 
 
+@dataclass(frozen=True)
+class Place:
+    """What a navigation item flies: behaviour ``behaviour`` of the mission and, in a goto,
+    its waypoint ``waypoint`` (0 for every other behaviour)."""
+
+    behaviour: int
+    waypoint: int = 0
+
+
 def mission_to_items(mission: Mission) -> tuple[tuple[float, float], list[Item]]:
     """Home (the mission origin) and the mission items, in flying order."""
+    origin, items, _ = items_and_places(mission)
+    return origin, items
+
+
+def next_place(places: list[Place | None], index: int) -> tuple[int, Place] | None:
+    """The first navigation item at or after ``index`` and its place (as ArduPilot moves a
+    jump to a setting on to the next navigation command); None when none follows."""
+    for i in range(max(index, 0), len(places)):
+        place = places[i]
+        if place is not None:
+            return i, place
+    return None
+
+
+def items_and_places(
+    mission: Mission,
+) -> tuple[tuple[float, float], list[Item], list[Place | None]]:
+    """``mission_to_items`` and, for each item, the place it flies; None for a setting (a
+    profile, a leg mode, a speed, options, the mission-wide sections)."""
     frame = LocalFrame(mission.origin.lat_deg, mission.origin.lon_deg)
     origin = (mission.origin.lat_deg, mission.origin.lon_deg)
     items: list[Item] = []
@@ -285,7 +317,9 @@ def mission_to_items(mission: Mission) -> tuple[tuple[float, float], list[Item]]
     # hover and surface hold where the vehicle is: written there so QGC draws them in place
     p0 = start["position"]
     here = (p0["lat_deg"], p0["lon_deg"]) if p0 else origin
-    for b in mission.behaviours:
+    places: list[Place | None] = [None] * len(items)  # the sections
+    for k, b in enumerate(mission.behaviours):
+        first = len(items)
         d = b.model_dump()
         if isinstance(b, Yo):
             add_if_set(Cmd.GS_PROFILE_OPTIONS, PROFILE_OPTIONS, d["profile"], plain_profile)
@@ -326,7 +360,12 @@ def mission_to_items(mission: Mission) -> tuple[tuple[float, float], list[Item]]
             add_if_set(Cmd.GS_DOCK_APPROACH, DOCK_APPROACH, d, dock)
             add(Cmd.GS_DOCK, DOCK, d, frame=FRAME_GLOBAL_RELATIVE_ALT)
             here = (g["lat_deg"], g["lon_deg"])
-    return origin, items
+        j = 0  # only a goto has more than one navigation item: its waypoints
+        for it in items[first:]:
+            flown = it.command in NAV_COMMANDS
+            places.append(Place(k, j) if flown else None)
+            j += flown
+    return origin, items, places
 
 
 # ---------------------------------------------------------------- items -> mission

@@ -7,6 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from missions.formats.items import Place
 from missions.schema import Mission
 from missions.validation import MissionError, ResolvedMission
 
@@ -31,11 +32,12 @@ class StoredMission:
     document: dict[str, Any]
     mission: Mission
     start_ne: tuple[float, float]
+    resolved: ResolvedMission  # what a run of it flies
 
     @classmethod
     def of(cls, record: MissionRecord, resolved: ResolvedMission) -> StoredMission:
         return cls(record.id, record.revision, dict(record.document), resolved.mission,
-                   resolved.start_ne)  # fmt: skip
+                   resolved.start_ne, resolved)  # fmt: skip
 
 
 Change = Callable[[dict[str, Any]], dict[str, Any]]
@@ -93,8 +95,12 @@ class Backend:
             record = store.update_mission(session, mission_id, record.revision, stored)
             return StoredMission.of(record, resolved)
 
-    def start(self, mission_id: int, speed: Speed) -> tuple[int, RunControl, StoredMission]:
-        """A run of the mission as stored now: its id, control and the revision it flies."""
+    def start(
+        self, mission_id: int, speed: Speed, start_at: tuple[int, Place] | None = None
+    ) -> tuple[int, RunControl, StoredMission]:
+        """A run of the mission as stored now: its id, control and the revision it flies.
+        ``start_at`` (item, place): the run flies from there, having jumped before its first
+        control update."""
         with self.db.sessions() as session:
             record = store.get_mission(session, mission_id)
             resolved, plan = services.checked(record.document, _custom(session), self.catalogue)
@@ -102,7 +108,20 @@ class Backend:
             stored = StoredMission.of(record, resolved)
         control = self.runs.control(run_id)
         assert control is not None
+        if start_at is not None:
+            item, place = start_at
+            self.jump(run_id, place, item)
         return run_id, control, stored
+
+    def jump(self, run_id: int, place: Place, item: int) -> bool:
+        return self.runs.jump(self._record(run_id), place.behaviour, place.waypoint, item)
+
+    def replace_mission(
+        self, run_id: int, stored: StoredMission, place: Place, item: int
+    ) -> bool:  # fmt: skip
+        """The live run flies the stored revision from now on, from ``place``."""
+        return self.runs.replace_mission(self._record(run_id), stored.resolved, stored.revision,
+                                         place.behaviour, place.waypoint, item)  # fmt: skip
 
     def _record(self, run_id: int) -> Any:
         with self.db.sessions() as session:

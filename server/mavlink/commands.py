@@ -106,5 +106,9 @@ def dispatch(
     if command == m.MAV_CMD_SET_MESSAGE_INTERVAL:
         return vehicle.set_interval(peer, int(p[0]), p[1])
     if command == m.MAV_CMD_DO_SET_MISSION_CURRENT:
-        return vehicle.set_current(int(p[0]))
+        if p[0] == -1:  # only a reset of the jump counters, which these missions do not have
+            return vehicle.set_current(None, reply)
+        if not float(p[0]).is_integer():
+            return m.MAV_RESULT_FAILED
+        return vehicle.set_current(int(p[0]), reply)
     return m.MAV_RESULT_UNSUPPORTED

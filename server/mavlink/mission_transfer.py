@@ -20,8 +20,10 @@ from missions.formats.items import (
     Cmd,
     Item,
     Locator,
+    Place,
+    items_and_places,
     mission_from_items,
-    mission_to_items,
+    next_place,
 )
 from missions.schema import Mission
 
@@ -41,6 +43,7 @@ class OnboardList:
     home: tuple[float, float]
     items: tuple[Item, ...]  # the mission items (home not among them)
     home_first: bool  # ArduPilot: home is item 0 on the wire
+    places: tuple[Place | None, ...]  # what each item flies (None: a setting)
 
     @property
     def offset(self) -> int:
@@ -55,10 +58,24 @@ class OnboardList:
             return Item(int(Cmd.NAV_WAYPOINT), (0.0, 0.0, 0.0, 0.0, *self.home, 0.0), 0)
         return self.items[seq - self.offset]
 
+    def jump_target(self, seq: int) -> tuple[int, Place] | None:
+        """The item a run continues from when ``seq`` is made current, and its place: a
+        setting moves on to the navigation item after it, home (ArduPilot's item 0) to the
+        first, as ArduPilot does; None when no navigation item follows."""
+        found = next_place(list(self.places), seq - self.offset)
+        return None if found is None else (found[0] + self.offset, found[1])
+
+    def seq_of(self, place: Place) -> int | None:
+        """The wire sequence number of the item that flies ``place``."""
+        for i, p in enumerate(self.places):
+            if p == place:
+                return i + self.offset
+        return None
+
 
 def onboard(mission: Mission, identity: Identity) -> OnboardList:
-    home, items = mission_to_items(mission)
-    return OnboardList(home, tuple(items), identity.home_is_item_zero)
+    home, items, places = items_and_places(mission)
+    return OnboardList(home, tuple(items), identity.home_is_item_zero, tuple(places))
 
 
 def _int_xy(v: float, positional: bool) -> int:

@@ -4,7 +4,8 @@ The run's events drive it. Each navigation item completes on an event kind (a wa
 ``waypoint``, a hover on ``hover_done``, a surface on ``surfaced``, a dock on ``docked``, a
 spiral on ``spiral_done``); a yo has no end event of its own and counts as reached when a
 later item is, or when the run completes. Setting items (profiles, speeds, options) are never
-"reached": MISSION_CURRENT skips them.
+"reached": MISSION_CURRENT skips them. A jump (set current) moves on to the item jumped to; the
+items skipped are not reached.
 """
 
 from __future__ import annotations
@@ -85,6 +86,22 @@ class Progress:
         self.next_index = j + 1
         self.reached.extend(done)
         return done
+
+    def jump(self, seq: int) -> None:
+        """The run continues from navigation item ``seq``: the next to be reached."""
+        self.next_index = next(
+            (j for j, t in enumerate(self.targets) if t.seq == seq), self.next_index
+        )
+
+    def carried_to(self, new: Progress) -> Progress:
+        """This progress on ``new``'s list of the same navigation items, renumbered (a
+        revision that changed only settings); ``new`` as it is for another list."""
+        if len(new.targets) != len(self.targets):
+            return new
+        renumber = {old.seq: t.seq for old, t in zip(self.targets, new.targets, strict=True)}
+        new.reached = [renumber[seq] for seq in self.reached]
+        new.next_index, new.state = self.next_index, self.state
+        return new
 
     def complete(self) -> list[int]:
         """The run completed: everything left counts as reached."""

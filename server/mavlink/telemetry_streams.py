@@ -105,10 +105,14 @@ _SENSORS = (
 )  # fmt: skip
 
 
+# as ArduPilot: no fence, and so none breached (MAVProxy reads a missing health bit as a breach)
+_HEALTHY = _SENSORS | m.MAV_SYS_STATUS_GEOFENCE
+
+
 def sys_status(v: Telemetry) -> Any:
     # the energy model has no bus voltage or current: sent as "not measured"
     return m.MAVLink_sys_status_message(
-        _SENSORS, _SENSORS, _SENSORS, 0, UINT16_MAX, -1, _remaining(v.state), 0, 0, 0, 0, 0, 0
+        _SENSORS, _SENSORS, _HEALTHY, 0, UINT16_MAX, -1, _remaining(v.state), 0, 0, 0, 0, 0, 0
     )
 
 

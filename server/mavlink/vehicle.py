@@ -3,8 +3,10 @@
 Before a run the vehicle sits disarmed on the surface at the mission's start. ARM and then
 MISSION_START (or mode AUTO while armed) start a run through the RunManager; telemetry then
 comes from that run's frames and MISSION_CURRENT / MISSION_ITEM_REACHED / STATUSTEXT from its
-events. Every method runs on the gateway's loop thread; database work and run control go to
-its worker threads and come back through ``Gateway.submit``.
+events. Set current and a mission uploaded during the run change what the run flies through
+its run control (``RunManager.jump`` / ``replace_mission``). Every method runs on the
+gateway's loop thread; database work and run control go to its worker threads and come back
+through ``Gateway.submit``.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as package_version
 from typing import TYPE_CHECKING, Any
 
+from missions.formats.items import Place
 from missions.geodesy import LocalFrame
 
 from ..run_manager import RunControl, Speed
@@ -90,6 +93,7 @@ class Vehicle:
         self._events_seen = 0
         self._text_id = 0
         self._after_run: StoredMission | None = None
+        self._start_at: tuple[int, Place] | None = None  # set current before a run: its start
         self._adopt(stored)
         self.state = self._rest_state()
         self.progress = Progress.of(self.onboard, self.frame)
@@ -101,6 +105,13 @@ class Vehicle:
         self.frame = LocalFrame(mission.origin.lat_deg, mission.origin.lon_deg)
         self.home = (mission.origin.lat_deg, mission.origin.lon_deg)
         self.onboard: OnboardList = onboard(mission, self.identity)
+
+    def _replace_list(self, stored: StoredMission) -> None:
+        """A new revision becomes the onboard list of a vehicle between runs."""
+        self._adopt(stored)
+        self.progress = Progress.of(self.onboard, self.frame)
+        self.state = self._rest_state(self.state)
+        self._start_at = None
 
     def _rest_state(self, previous: VehicleState | None = None) -> VehicleState:
         m_ = self.stored.mission
@@ -213,6 +224,19 @@ class Vehicle:
         self.text(event.message, SEVERITY.get(event.kind, m.MAV_SEVERITY_INFO))
         if event.kind in ("abort", "failed"):
             self.critical = True
+        pending = self._after_run
+        replaced = event.kind == "mission_replaced"
+        if replaced and pending is not None and pending.revision == event.data.get("revision"):
+            # the events from here on are the new list's
+            self._after_run = None
+            self._adopt(pending)
+            self.progress = Progress.of(self.onboard, self.frame)
+            self.progress.state = m.MISSION_STATE_ACTIVE
+        if event.kind in ("jump", "mission_replaced"):
+            seq = self.onboard.seq_of(Place(event.data["behaviour"], event.data["waypoint"]))
+            if seq is not None:
+                self.progress.jump(seq)
+                self.broadcast(self.mission_current())
         for seq in self.progress.event(event.kind):
             self.broadcast(m.MAVLink_mission_item_reached_message(seq))
         if self.progress.state == m.MISSION_STATE_NOT_STARTED:
@@ -299,13 +323,33 @@ class Vehicle:
         ok = telemetry_streams.set_interval(peer, msg_id, interval_us, time.monotonic())
         return m.MAV_RESULT_ACCEPTED if ok else m.MAV_RESULT_UNSUPPORTED
 
-    def set_current(self, seq: int) -> int:
-        if seq == self.progress.current_seq:
+    def set_current(self, seq: int | None, reply: commands.Reply) -> int | None:
+        """Make item ``seq`` current (None: keep it). A live run continues from it (MISSION_CURRENT
+        follows once it has jumped); between runs the next run starts there. A setting moves on
+        to the navigation item after it, home to the first item; no such item: FAILED."""
+        count = self.onboard.count
+        if seq is None or seq == self.progress.current_seq:
             self.broadcast(self.mission_current())
             return m.MAV_RESULT_ACCEPTED
-        self.text("a run flies its mission from the start: current item not changed",
-                  m.MAV_SEVERITY_WARNING)  # fmt: skip
-        return m.MAV_RESULT_DENIED
+        target = self.onboard.jump_target(seq) if 0 <= seq < count else None
+        if target is None:
+            why = f"no item {seq}: the mission has items 0 to {count - 1}" if not (
+                0 <= seq < count) else f"no navigation item at or after item {seq}"  # fmt: skip
+            self.text(why, m.MAV_SEVERITY_WARNING)
+            self.broadcast(self.mission_current())
+            return m.MAV_RESULT_FAILED
+        item, place = target
+        if item != seq:
+            self.text(f"item {seq} is a setting: flying from item {item}")
+        if self.live and self.run_id is not None:
+            self._work(partial(self.gateway.backend.jump, self.run_id, place, item), reply)
+            return None
+        self._start_at = target
+        self.progress.jump(item)
+        if self.progress.targets:
+            self.progress.state = m.MISSION_STATE_NOT_STARTED
+        self.broadcast(self.mission_current())
+        return m.MAV_RESULT_ACCEPTED
 
     def arm(self, arm: bool, reply: commands.Reply) -> int | None:
         if arm:
@@ -324,8 +368,11 @@ class Vehicle:
         if not self.armed:
             self.text("arm before MISSION_START", m.MAV_SEVERITY_WARNING)
             return m.MAV_RESULT_DENIED
-        if first not in (0, self.progress.targets[0].seq if self.progress.targets else 0):
-            self.text("a run flies its mission from the first item", m.MAV_SEVERITY_WARNING)
+        if first != 0 and self.live:
+            self.text("the run is flying: make an item current with DO_SET_MISSION_CURRENT",
+                      m.MAV_SEVERITY_WARNING)  # fmt: skip
+            return m.MAV_RESULT_DENIED
+        if first != 0 and self.set_current(first, lambda r: None) != m.MAV_RESULT_ACCEPTED:
             return m.MAV_RESULT_DENIED
         self.mode = "auto"
         if self.live:
@@ -379,7 +426,9 @@ class Vehicle:
             self.attach(run_id, control, stored)
             reply(m.MAV_RESULT_ACCEPTED)
 
-        self.gateway.submit(partial(self.gateway.backend.start, self.mission_id, self.speed), done)
+        start = partial(self.gateway.backend.start, self.mission_id, self.speed, self._start_at)
+        self._start_at = None
+        self.gateway.submit(start, done)
         return None
 
     def attach(self, run_id: int, control: RunControl, stored: StoredMission) -> None:
@@ -466,6 +515,10 @@ class Vehicle:
                 refuse(f"{path + ': ' if path else ''}{reason}")
                 return
             self._adopt(result)
+            # a setting may add or drop an item, but the items flown stay the same ones
+            self.progress = self.progress.carried_to(Progress.of(self.onboard, self.frame))
+            if self._start_at is not None:
+                self._start_at = self.onboard.jump_target(self.progress.current_seq)
             if control is not None and not control.finished:
                 control.edits.put(partial(parameters.apply_live, mission=result.mission))
             answer()
@@ -546,18 +599,36 @@ class Vehicle:
                 self._mission_ack(peer, code)
                 self.text(f"{path}: {reason}" if path else reason, m.MAV_SEVERITY_ERROR, peer)
                 return
-            if self.live:  # the onboard list stays the one the run flies until it ends
-                self._after_run = result
+            if self.live:
+                self._fly_now(result)
             else:
-                self._adopt(result)
-                self.progress = Progress.of(self.onboard, self.frame)
-                self.state = self._rest_state(self.state)
+                self._replace_list(result)
             peer.state["mission_result"] = m.MAV_MISSION_ACCEPTED
             self._mission_ack(peer, m.MAV_MISSION_ACCEPTED)
-            note = " (the live run flies the previous one)" if self.live else ""
-            self.text(f"mission revision {result.revision} stored{note}", peer=peer)
+            self.text(f"mission revision {result.revision} stored", peer=peer)
 
         self.gateway.submit(work, done)
+
+    def _fly_now(self, stored: StoredMission) -> None:
+        """An upload during a run: the run flies the new revision from the item with the
+        current item's number (a setting moved on to the navigation item after it; the first
+        item when the new list has none there), as ArduPilot keeps its current index across
+        an upload. The onboard list becomes the new one when the run has switched (its
+        ``mission_replaced`` event); if the run cannot switch, when it ends."""
+        self._after_run = stored
+        new = onboard(stored.mission, self.identity)
+        target = new.jump_target(self.progress.current_seq) or new.jump_target(0)
+        if target is None or self.run_id is None:
+            return
+        item, place = target
+
+        def done(result: Any) -> None:
+            if isinstance(result, Exception):
+                self.text(f"the run flies on with its mission: {reason_of(result)[1]}",
+                          m.MAV_SEVERITY_WARNING)  # fmt: skip
+
+        replace = self.gateway.backend.replace_mission
+        self.gateway.submit(partial(replace, self.run_id, stored, place, item), done)
 
     def _upload_timeouts(self, now: float) -> None:
         upload = self.upload
@@ -583,9 +654,7 @@ class Vehicle:
                           m.MAV_SEVERITY_ERROR, peer)  # fmt: skip
                 return
             if result.revision != self.stored.revision and not self.live:
-                self._adopt(result)
-                self.progress = Progress.of(self.onboard, self.frame)
-                self.state = self._rest_state(self.state)
+                self._replace_list(result)
             self.send(peer, m.MAVLink_mission_count_message(
                 peer.system, peer.component, self.onboard.count, MISSION))  # fmt: skip
 
@@ -611,7 +680,8 @@ class Vehicle:
         self._mission_ack(peer, m.MAV_MISSION_DENIED)
 
     def _mission_set_current(self, peer: Peer, msg: Any) -> None:
-        self.set_current(int(msg.seq))
+        """The legacy message: no ACK; MISSION_CURRENT says what is current."""
+        self.set_current(int(msg.seq), lambda result: None)
 
 
 _HANDLERS = {
