@@ -354,6 +354,30 @@ def test_surfacing_trigger_set_during_a_run_takes_effect(http: httpx.Client) -> 
     assert mission["mission"]["surfacing"]["every_yos"] == 1
 
 
+def test_yo_profile_set_during_a_run_retunes_the_yo_flying(http: httpx.Client) -> None:
+    v = open_vehicle(http, example("hsug_pool"))  # one yo behaviour, three yos to 1.5 m
+    with gcs(v["port"], target=v["system_id"]) as g:
+        assert _set_param(g, "GS_SPEED", 10) == 10
+        assert g.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1) == mavlink.MAV_RESULT_ACCEPTED
+        assert g.command(mavlink.MAV_CMD_MISSION_START) == mavlink.MAV_RESULT_ACCEPTED
+        climbs: list[float] = []
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            msg = g.conn.recv_match(type="STATUSTEXT", blocking=True, timeout=1)
+            if msg is None:
+                continue
+            if msg.text.startswith("climb"):
+                climbs.append(float(msg.text.split(" at ")[1].rstrip(" m")))
+                if len(climbs) == 1:  # the first yo turned at the old bottom: shallower now
+                    assert _set_param(g, "YO_BOTTOM_M", 1.0) == 1.0
+            if msg.text.startswith("run ") and "started" not in msg.text:
+                break
+        assert len(climbs) == 3, climbs
+        # the turns come early by the depth the engine's swing takes (about 0.4 m here): the
+        # first at the 1.5 m bottom, the two after it at the 1.0 m one
+        assert climbs[0] > 1.05 and all(0.6 < d < climbs[0] - 0.15 for d in climbs[1:]), climbs
+
+
 def test_vehicle_endpoints_refuse_bad_requests_and_close(
     http: httpx.Client, gs: GlideStation
 ) -> None:

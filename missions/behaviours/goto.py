@@ -43,6 +43,14 @@ class GotoBehaviour(Behaviour):
         if self.spec.leg_mode in ("glide", "hybrid") and self.spec.profile is not None:
             self.cycle = YoCycle(ctx, self.spec.profile, powered=self.spec.leg_mode == "hybrid")
 
+    def retune(self, ctx: Context, spec: Goto) -> None:
+        """A changed spec for the leg in flight (its waypoints stay): the new yo profile, leg
+        settings and capture radius from now on."""
+        self.spec = spec
+        self._band_current = None
+        if self.cycle is not None and spec.profile is not None:
+            self.cycle.retune(ctx, spec.profile)
+
     def _current_estimate(self, ctx: Context) -> tuple[float, float]:
         """Depth-averaged current over the band the legs are flown in: the dead reckoning's
         estimate from its surfacings when the vehicle navigates on its sensors, else the

@@ -1,9 +1,9 @@
 """The vehicle's parameters: mission fields (and the run's speed) under MAVLink names.
 
 Every value is a REAL32. Setting a mission field stores a new, validated revision of the
-vehicle's mission; on a live run the surfacing triggers take effect at once and the yo
-profile from the next behaviour on (the one flying keeps its profile); safety limits apply to
-the next run. ``GS_SPEED`` changes the live run's speed factor at once. The table is in
+vehicle's mission; on a live run the surfacing triggers and the yo profile take effect at once
+(the yo or goto flying retunes its cycle, in the same phase); safety limits apply to the next
+run. ``GS_SPEED`` changes the live run's speed factor at once. The table is in
 docs/mavlink.md.
 """
 
@@ -111,18 +111,20 @@ def with_value(document: dict[str, Any], p: Param, v: float) -> dict[str, Any]:
 
 def apply_live(runner: MissionRunner, mission: Mission) -> None:
     """Give a flying run the retuned mission; called by the run's worker between control
-    updates. The triggers are read every update; queued behaviours take their new specs
-    when they start."""
+    updates. The triggers are read every update; the behaviour flying retunes its yo cycle
+    at once (in the same phase), queued ones take their new specs when they start."""
     runner.resolved.mission = runner.resolved.mission.model_copy(
         update={"surfacing": mission.surfacing}
     )
     behaviours = mission.behaviours
     first = len(behaviours) - len(runner.queue)
     for i, b in enumerate(runner.queue):
-        if b is runner.active or not hasattr(b, "spec"):
-            continue
         new = behaviours[first + i]
-        if type(new) is type(b.spec):
+        if not hasattr(b, "spec") or type(new) is not type(b.spec):
+            continue
+        if b is runner.active and hasattr(b, "retune"):
+            b.retune(runner.ctx, new)
+        elif b is not runner.active:
             b.spec = new
 
 
