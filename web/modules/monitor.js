@@ -7,6 +7,10 @@ import { RunMavlink } from "./mavlink_endpoint.js";
 import { RUN_CHARTS } from "./plots.js";
 import { distance, duration, el, energy, fill, percent, toast } from "./ui.js";
 
+// events a pilot watching live is told about as they happen (a jump or a replaced plan comes
+// from a ground station, not from this page)
+const TOASTED = new Set(["abort", "docked", "surfaced", "jump", "mission_replaced"]);
+
 const FINISHED = new Set(["completed", "aborted", "failed", "stopped", "interrupted"]);
 const SPEEDS = [["1", "1×"], ["10", "10×"], ["100", "100×"], ["max", "as fast as possible"]];
 
@@ -154,7 +158,7 @@ export class Monitor extends EventTarget {
       log.prepend(el("li", { class: `event ${kind}` },
         el("span", { class: "t" }, duration(e.t_s)), el("span", { class: "kind" }, kind),
         el("span", { class: "msg" }, e.message || "")));
-      if (["abort", "docked", "surfaced"].includes(kind) && this.socket) toast(`${kind}: ${e.message}`);
+      if (TOASTED.has(kind) && this.socket) toast(`${kind}: ${e.message}`);
     }
     this.root.querySelector("#event-count").textContent = `${this.events.length}`;
   }
