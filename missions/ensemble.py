@@ -166,13 +166,16 @@ def leg_corridors(
     bins: int = LEG_BINS,
 ) -> list[dict[str, Any]]:
     """Per leg of the route: percentiles of the cross-track offset (m, positive to the right
-    of the leg) in bins of along-track fraction, over the part of each member's track between
-    its arrivals at the leg's ends."""
+    of the leg) at the centres of bins of along-track fraction, over the part of each member's
+    track between its arrivals at the leg's ends. Each member's offset is interpolated along
+    its track to the centres it spans, so a short leg with a few track samples still has a value
+    in every bin (not the mean of whichever samples fall in it)."""
     flown = [m for m in members if m.get("track") and m.get("route_ne_m")]
     if not flown:
         return []
     n_legs = len(flown[0]["route_ne_m"])
     edges = np.linspace(0.0, 1.0, bins + 1)
+    centres = 0.5 * (edges[1:] + edges[:-1])
     out = []
     for k in range(n_legs):
         a = np.full((len(flown), bins), np.nan)
@@ -197,13 +200,11 @@ def leg_corridors(
             rel = ne - p0
             along = (rel @ unit) / length
             cross = rel[:, 1] * unit[0] - rel[:, 0] * unit[1]  # right of the leg positive
-            which = np.clip(np.digitize(along, edges) - 1, 0, bins - 1)
-            inside = (along >= 0.0) & (along <= 1.0)
-            for b in range(bins):
-                hit = inside & (which == b)
-                if hit.any():
-                    a[i, b] = float(cross[hit].mean())
-        centres = 0.5 * (edges[1:] + edges[:-1])
+            # progress along the leg, never back (a drift against the leg does not undo it)
+            along = np.maximum.accumulate(along)
+            spanned = (centres >= along[0]) & (centres <= along[-1])
+            if along.size > 1 and spanned.any():
+                a[i, spanned] = np.interp(centres[spanned], along, cross)
         out.append(
             {
                 "leg": k,

@@ -221,6 +221,18 @@ def test_leg_corridor_measures_cross_track_to_the_right() -> None:
     assert legs[0]["cross_track_m"]["p50"] == pytest.approx([-10.0] * 4)
 
 
+def test_leg_corridor_of_a_short_leg_fills_every_bin_from_few_samples() -> None:
+    """A 600 m leg flown in 240 s sampled every 60 s: five samples for twenty bins. A member on
+    a slant from 0 to 20 m right of the leg reads the slant at every bin centre."""
+    m = _member(0, "completed", 240.0, [240.0])
+    t = m["track"]["t_s"]
+    m["track"]["north_m"] = [-20.0 * x / 240.0 for x in t]  # drifting south: to the right
+    legs = leg_corridors([m], bins=20)
+    centres = legs[0]["along_fraction"]
+    assert legs[0]["members"] == [1] * 20
+    assert legs[0]["cross_track_m"]["p50"] == pytest.approx([20.0 * c for c in centres])
+
+
 def test_stats_skip_missing_and_time_corridor_of_nothing() -> None:
     assert ens_stats([None, 1.0, 3.0])["p50"] == 2.0  # type: ignore[list-item]
     assert ens_stats([]) == {"n": 0}
