@@ -40,7 +40,13 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 import sim_core
 from sim_core import Controls, Environment, InitialState, Vehicle, parse_vehicle
-from sim_core.errors import GlideStationError, SimulationError, field_path
+from sim_core.errors import (
+    NESTED_TOO_DEEPLY,
+    GlideStationError,
+    SimulationError,
+    field_path,
+    too_deep,
+)
 from sim_core.simulation import summarize
 from sim_core.vehicle import read_vehicle_document
 
@@ -260,7 +266,10 @@ def load_text(text: str, source: str, json_only: bool = False, aliases: bool = T
     except UnicodeEncodeError:  # a "\ud800" escape: no Unicode text holds a lone surrogate
         raise SweepError("(file)", source, "holds an escaped lone surrogate: not text") from None
     except RecursionError:
-        raise SweepError("(file)", source, "nested too deeply") from None
+        raise SweepError("(file)", source, NESTED_TOO_DEEPLY) from None
+    deep = too_deep(doc, "(file)")
+    if deep is not None:
+        raise SweepError(deep, None, NESTED_TOO_DEEPLY)
     return doc
 
 

@@ -29,6 +29,7 @@ from .db import Database, migrate
 from .mavlink import Gateway
 from .mavlink import routes as mavlink_routes
 from .mavlink.backend import Backend
+from .nesting import NestingLimit
 from .routes import API_PREFIX, router
 from .run_manager import RunManager
 from .schemas import Problem
@@ -190,7 +191,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(mavlink_routes.router)
     app.include_router(viewer_relay.router)
     batch_routes.install(app, settings)  # ensembles and sweeps on Dask
-    # added innermost first: errors → body limit → CORS (outermost, answers preflights)
+    # added innermost first: nesting → errors → body limit → CORS (outermost, answers preflights)
+    app.add_middleware(NestingLimit)
     app.add_middleware(problems.InternalErrors)
     app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
     if settings.cors_origins:

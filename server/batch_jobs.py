@@ -1,7 +1,8 @@
 """Ensembles and sweeps of the service: persisted jobs whose tasks run on the Dask cluster.
 
 A job is a row (``ensembles`` or ``sweeps``) and a thread that submits its tasks and records
-each result as it finishes: a member row per ensemble member, the point list of a sweep. The
+each result as it finishes: a member row per ensemble member, the point list of a sweep (in
+the order the points finished, so a reader can take up where it left off). The
 row's ``done``/``failed`` counters are the progress; a task that raised is recorded as failed
 with its error and the job goes on. ``cancel`` drops the tasks not yet finished and keeps what
 has; an ensemble that ends (completed or cancelled) stores the aggregate of its members. Jobs a
@@ -35,6 +36,33 @@ SWEEP_FLUSH_S = 1.0  # a sweep's result list is written at most this often while
 Model = type[EnsembleRecord] | type[SweepRecord]
 
 
+def _less_corridors(summary: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in summary.items() if k not in CORRIDORS}
+
+
+class RunningResults:
+    """A running job's results in memory as they finish, and for an ensemble the aggregate of
+    them per count: polls between two arrivals aggregate nothing again and none reads the
+    members back from the database."""
+
+    def __init__(self) -> None:
+        self.results: list[dict[str, Any]] = []  # only ever appended to, by the job's thread
+        self._kept: dict[bool, tuple[int, dict[str, Any]]] = {}  # by corridors: (count, summary)
+
+    def add(self, result: dict[str, Any]) -> None:
+        self.results.append(result)
+
+    def summary(self, corridors: bool = True) -> dict[str, Any]:
+        n = len(self.results)
+        for flag in (corridors, True):  # the aggregate with corridors serves without too
+            kept = self._kept.get(flag)
+            if kept is not None and kept[0] == n:
+                return kept[1] if flag == corridors else _less_corridors(kept[1])
+        summary = aggregate(self.results[:n], corridors=corridors)
+        self._kept[corridors] = (n, summary)
+        return summary
+
+
 @dataclass
 class Job:
     kind: str  # "ensemble" or "sweep"
@@ -43,6 +71,7 @@ class Job:
     end: tuple[str, str] = ("cancelled", "")  # status and reason once stopped
     batch: TaskBatch | None = None
     thread: threading.Thread | None = None
+    running: RunningResults = field(default_factory=RunningResults)
 
 
 class BatchJobs:
@@ -95,6 +124,12 @@ class BatchJobs:
         with self._lock:
             return (kind, job_id) in self._jobs
 
+    def running_summary(self, ensemble_id: int, corridors: bool) -> dict[str, Any] | None:
+        """The aggregate of the members so far of an ensemble running here, else None."""
+        with self._lock:
+            job = self._jobs.get(("ensemble", ensemble_id))
+        return None if job is None else job.running.summary(corridors)
+
     def cancel(self, kind: str, job_id: int, status: str) -> None:
         """Stop a queued or running job (409 once it has finished)."""
         with self._lock:
@@ -117,7 +152,7 @@ class BatchJobs:
 
     def _work(self, job: Job, work: Work) -> None:
         model: Model = EnsembleRecord if job.kind == "ensemble" else SweepRecord
-        results: list[dict[str, Any]] = []
+        results = job.running.results
         status, reason = "completed", ""
         try:
             self._set(model, job.id, status="running", started_at=utcnow())
@@ -128,10 +163,10 @@ class BatchJobs:
                     job.batch.cancel()
                 flushed = time.monotonic()
                 for _, record in job.batch.results():
-                    results.append(record)
-                    if job.kind == "ensemble":
+                    if job.kind == "ensemble":  # stored before it counts in the summary
                         self._record_member(job.id, record)
-                    elif time.monotonic() - flushed > SWEEP_FLUSH_S:
+                    job.running.add(record)
+                    if job.kind == "sweep" and time.monotonic() - flushed > SWEEP_FLUSH_S:
                         self._flush_sweep(job.id, results)
                         flushed = time.monotonic()
             if job.stop_requested.is_set():
@@ -145,7 +180,7 @@ class BatchJobs:
         finally:
             try:
                 if job.kind == "ensemble":
-                    summary = aggregate(results) if results else None
+                    summary = job.running.summary() if results else None
                     self._set(model, job.id, status=status, reason=reason, summary=summary,
                               finished_at=utcnow())  # fmt: skip
                 else:
@@ -168,9 +203,8 @@ class BatchJobs:
             )  # fmt: skip
 
     def _flush_sweep(self, sweep_id: int, results: list[dict[str, Any]]) -> None:
-        ordered = sorted(results, key=lambda r: r["index"])
-        failed = sum(1 for r in ordered if r["error"] is not None)
-        self._set(SweepRecord, sweep_id, results=ordered, done=len(ordered), failed=failed)
+        failed = sum(1 for r in results if r["error"] is not None)
+        self._set(SweepRecord, sweep_id, results=list(results), done=len(results), failed=failed)
 
 
 # reading -----------------------------------------------------------------------------------------
@@ -226,14 +260,33 @@ def members_since(
     return [r.result for r in rows], int(total or 0), cursor
 
 
+def sweep_results(record: SweepRecord) -> list[dict[str, Any]]:
+    """The points evaluated so far, by index."""
+    return sorted(record.results, key=lambda r: r["index"])
+
+
+def sweep_results_since(
+    record: SweepRecord, since: int, limit: int
+) -> tuple[list[dict[str, Any]], int]:
+    """Up to ``limit`` points after the first ``since`` to finish, in the order they finished,
+    and the cursor to ask from next: the stored list only grows at its end."""
+    items = record.results[since : since + limit]
+    return items, since + len(items)
+
+
 def ensemble_summary(
-    session: Session, record: EnsembleRecord, corridors: bool = True
+    session: Session,
+    record: EnsembleRecord,
+    corridors: bool = True,
+    jobs: BatchJobs | None = None,
 ) -> dict[str, Any]:
-    """The stored aggregate, or while the ensemble runs the aggregate of the members so far;
-    without the track corridors if ``corridors`` is false."""
+    """The stored aggregate, or while the ensemble runs the aggregate of the members so far
+    (kept in memory by ``jobs`` when it runs there); without the track corridors if
+    ``corridors`` is false."""
     if record.summary is not None:
-        kept = record.summary.items()
-        return {k: v for k, v in kept if corridors or k not in CORRIDORS}
+        return dict(record.summary) if corridors else _less_corridors(record.summary)
+    if jobs is not None and (running := jobs.running_summary(record.id, corridors)) is not None:
+        return running
     members, _ = ensemble_members(session, record.id)
     return aggregate(members, corridors=corridors)
 

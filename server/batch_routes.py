@@ -42,6 +42,8 @@ from .batch_jobs import (
     get_sweep,
     list_page,
     members_since,
+    sweep_results,
+    sweep_results_since,
 )
 from .batch_tasks import ensemble_work, sweep_work
 from .dask_cluster import ClusterHandle
@@ -239,12 +241,14 @@ def get_ensemble_status(session: Db, ensemble_id: RowId) -> EnsembleOut:
 
 
 @router.get("/ensembles/{ensemble_id}/results", dependencies=READ, tags=["ensembles"])
-def get_ensemble_results(session: Db, ensemble_id: RowId, corridors: bool = True) -> dict:
+def get_ensemble_results(
+    request: Request, session: Db, ensemble_id: RowId, corridors: bool = True
+) -> dict:
     """Distributions over the members finished so far: arrival per waypoint, duration, energy,
     dives, abort rate and reasons, docking, and the track corridors (over time, per leg;
     ``corridors=false`` leaves them out, which keeps the answer small and quick)."""
     record = get_ensemble(session, ensemble_id)
-    summary = ensemble_summary(session, record, corridors)
+    summary = ensemble_summary(session, record, corridors, _jobs(request))
     return {"ensemble": _ensemble_out(record).model_dump(mode="json"),
             "summary": services.finite(summary)}  # fmt: skip
 
@@ -422,17 +426,41 @@ def get_sweep_status(session: Db, sweep_id: RowId) -> SweepOut:
     return _sweep_out(get_sweep(session, sweep_id))
 
 
+@router.get("/sweeps/{sweep_id}/spec", dependencies=READ, tags=["sweeps"])
+def get_sweep_spec(session: Db, sweep_id: RowId) -> dict[str, Any]:
+    """The spec document the sweep was started with, ready for ``POST /sweeps`` again."""
+    return _spec_document(get_sweep(session, sweep_id))
+
+
 @router.get("/sweeps/{sweep_id}/results", dependencies=READ, tags=["sweeps"])
-def get_sweep_results(session: Db, sweep_id: RowId) -> dict:
-    """The points evaluated so far, by index: parameters, outputs, or the error."""
+def get_sweep_results(
+    session: Db,
+    sweep_id: RowId,
+    since: Annotated[int | None, Query(ge=0, le=ROW_ID_MAX)] = None,
+    limit: Limit = 500,
+) -> dict:
+    """The points evaluated so far, by index: parameters, outputs, or the error.
+
+    ``since``: only the points that finished after that ``cursor`` of an earlier answer, at
+    most ``limit`` of them, in the order they finished, so that following a running sweep
+    costs only its new points; ``cursor`` is where the next call takes up."""
     record = get_sweep(session, sweep_id)
+    if since is None:
+        results, cursor = sweep_results(record), len(record.results)
+    else:
+        results, cursor = sweep_results_since(record, since, limit)
     return {"sweep": _sweep_out(record).model_dump(mode="json"),
-            "results": services.finite(record.results)}  # fmt: skip
+            "results": services.finite(results), "total": len(record.results),
+            "cursor": cursor}  # fmt: skip
+
+
+def _spec_document(record: SweepRecord) -> dict[str, Any]:
+    """The spec as sent: the stored one less the vehicle documents it was started with."""
+    return {k: v for k, v in record.spec.items() if k != "vehicles"}
 
 
 def _spec(record: SweepRecord) -> Any:
-    doc = {k: v for k, v in record.spec.items() if k != "vehicles"}
-    return parse_sweep(doc)
+    return parse_sweep(_spec_document(record))
 
 
 @router.get(
@@ -441,7 +469,7 @@ def _spec(record: SweepRecord) -> Any:
 )  # fmt: skip
 def download_sweep_csv(session: Db, sweep_id: RowId) -> Response:
     record = get_sweep(session, sweep_id)
-    return Response(rows_csv(_spec(record), record.results), media_type="text/csv",
+    return Response(rows_csv(_spec(record), sweep_results(record)), media_type="text/csv",
                     headers=_attachment(f"sweep-{sweep_id}.csv"))  # fmt: skip
 
 
@@ -462,7 +490,7 @@ def get_sweep_figure(request: Request, session: Db, sweep_id: RowId, file: str) 
     scratch = request.app.state.data_dir / "scratch"
     scratch.mkdir(mode=0o700, parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=scratch) as tmp:
-        (path,) = plot_sweep(only, record.results, Path(tmp))
+        (path,) = plot_sweep(only, sweep_results(record), Path(tmp))
         data = path.read_bytes()
     return Response(data, media_type="image/png")
 

@@ -302,3 +302,44 @@ class GlideStation:
 
     def cancel_batch(self, kind: str, job_id: int) -> dict[str, Any]:
         return self._json("POST", f"/{kind}/{job_id}/cancel")
+
+    def ensemble_members(
+        self,
+        ensemble_id: int,
+        *,
+        since: int | None = None,
+        limit: int = 50,
+        offset: int = 0,
+        track: bool = True,
+    ) -> dict[str, Any]:
+        """A page of an ensemble's finished members (``items``, ``total``): by index from
+        ``offset``, or with ``since`` the ones recorded after that ``cursor`` of an earlier
+        page, in the order they finished; ``track=False`` leaves their tracks out."""
+        params: dict[str, Any] = {"limit": limit, "offset": offset, "track": track}
+        if since is not None:
+            params["since"] = since
+        return self._json("GET", f"/ensembles/{ensemble_id}/members", params=params)
+
+    def sweep_results(
+        self, sweep_id: int, *, since: int | None = None, limit: int = 500
+    ) -> dict[str, Any]:
+        """A sweep's points so far (``results``, ``total``, ``cursor``): all of them by index,
+        or with ``since`` at most ``limit`` finished after that ``cursor``, as they finished."""
+        params = {} if since is None else {"since": since, "limit": limit}
+        return self._json("GET", f"/sweeps/{sweep_id}/results", params=params)
+
+    def sweep_spec(self, sweep_id: int) -> dict[str, Any]:
+        """The spec document a sweep was started with."""
+        return self._json("GET", f"/sweeps/{sweep_id}/spec")
+
+    def sweep_examples(self) -> list[dict[str, Any]]:
+        """The seed-study specs the server ships: ``file``, ``text`` (YAML), ``spec``, points."""
+        return self._json("GET", "/sweeps/examples")["items"]
+
+    def check_sweep(self, spec: Mapping[str, Any] | str) -> dict[str, Any]:
+        """A spec (a document, or YAML/JSON text) as the server reads it, with its point count;
+        starts nothing. A spec that does not validate raises ``ApiError`` with its issues."""
+        if isinstance(spec, str):
+            return self._json("POST", "/sweeps/check", content=spec.encode("utf-8"),
+                              headers={"Content-Type": "application/yaml"})  # fmt: skip
+        return self._json("POST", "/sweeps/check", json=dict(spec))

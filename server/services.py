@@ -37,9 +37,10 @@ from missions.validation import (
     resolve,
 )
 from sim_core import Environment, Vehicle
-from sim_core.errors import GlideStationError, SimulationError, VehicleError
+from sim_core.errors import NESTED_TOO_DEEPLY, GlideStationError, SimulationError, VehicleError
 from sim_core.vehicle import read_vehicle_document
 
+from .nesting import json_too_deep
 from .problems import (
     CONFLICT,
     INVALID,
@@ -382,7 +383,10 @@ def import_document(
             title="Invalid request", issues=[{"path": "query.vehicle", "value": None,
                                               "reason": "required for this format"}],
         )  # fmt: skip
+    deep = None if fmt == "wpl" else json_too_deep(body)
     try:
+        if deep is not None:
+            raise MissionError([Issue(deep, None, NESTED_TOO_DEEPLY)])
         if fmt == "qgc-plan":
             mission = mission_from_qgc_plan(text, vehicle or "", name)
         elif fmt == "wpl":

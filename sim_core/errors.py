@@ -5,6 +5,12 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+# levels of mappings and lists a document may have: real ones use about ten; far deeper ones
+# would run the recursive parsers, validators and repr into Python's recursion limit
+MAX_NESTING = 64
+NESTED_TOO_DEEPLY = f"nested too deeply: more than {MAX_NESTING} levels of objects and lists"
+_CUT = "(nested too deeply to show)"
+
 
 class GlideStationError(ValueError):
     """Bad input: ``field`` is a dotted path, ``value`` what was given."""
@@ -15,7 +21,11 @@ class GlideStationError(ValueError):
         self.field = field
         self.value = value
         self.message = message
-        super().__init__(f"{field}: {message} (got {value!r})")
+        try:
+            shown = repr(value)
+        except RecursionError:
+            shown = repr(jsonable(value))
+        super().__init__(f"{field}: {message} (got {shown})")
 
     def as_dict(self) -> dict[str, Any]:
         return {"field": self.field, "value": jsonable(self.value), "message": self.message}
@@ -56,12 +66,33 @@ def field_path(loc: tuple[Any, ...], tags: frozenset[str], whole: str) -> str:
     return out or whole
 
 
-def jsonable(v: Any) -> Any:
-    """A value as JSON can carry it: plain types as they are, containers item by item."""
+def jsonable(v: Any, _level: int = 0) -> Any:
+    """A value as JSON can carry it: plain types as they are, containers item by item, cut
+    below ``MAX_NESTING`` levels (so that any value can be shown in an error)."""
     if isinstance(v, str | int | float | bool) or v is None:
         return v
+    if isinstance(v, list | tuple | Mapping) and _level >= MAX_NESTING:
+        return _CUT
     if isinstance(v, list | tuple):
-        return [jsonable(x) for x in v]
+        return [jsonable(x, _level + 1) for x in v]
     if isinstance(v, Mapping):
-        return {str(k): jsonable(x) for k, x in v.items()}
+        return {str(k): jsonable(x, _level + 1) for k, x in v.items()}
     return repr(v)
+
+
+def too_deep(doc: Any, whole: str) -> str | None:
+    """The path of the first mapping or list nested more than ``MAX_NESTING`` levels deep in
+    ``doc`` (``whole`` for the document itself), or None; iterative, for documents of any depth."""
+    stack: list[tuple[Any, tuple[Any, ...]]] = [(doc, ())]
+    while stack:
+        v, loc = stack.pop()
+        if isinstance(v, Mapping):
+            children = list(v.items())
+        elif isinstance(v, list | tuple):
+            children = list(enumerate(v))
+        else:
+            continue
+        if len(loc) == MAX_NESTING:
+            return field_path(loc, frozenset(), whole)
+        stack.extend((x, (*loc, k)) for k, x in reversed(children))  # in document order
+    return None

@@ -38,6 +38,7 @@ CALCULATORS = {
     "/api/v1/missions/plan",
     "/api/v1/vehicles/{name}/steady-glide",
     "/api/v1/vehicles/{name}/steady-spiral",
+    "/api/v1/sweeps/check",
 }
 
 

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import time
 
@@ -152,20 +153,29 @@ def test_sweep_from_the_page_progress_table_plot_figures_and_csv(
     lines = caught.value.path().read_text().strip().splitlines()
     assert len(lines) == 7 and lines[0].startswith("index,buoyancy_volume_l,pitch_deg")
 
-    # reopened from its address, and from the list of stored sweeps
+    # reopened from its address, and from the list of stored sweeps, with its spec in the box
     page.reload()
     expect(page.locator(STATUS)).to_have_text("completed")
     expect(rows).to_have_count(6)
+    expect(page.locator("#sweep-checked")).to_contain_text(f"sweep {sweep['id']} was started")
+    assert json.loads(page.input_value("#sweep-spec")) == SMALL
     page.goto(f"{server.url}/#sweeps")
+    page.fill("#sweep-spec", "")
     page.click(f'#sweep-history tr[data-sweep="{sweep["id"]}"] button')
     expect(page.locator(STATUS)).to_have_text("completed")
     expect(rows).to_have_count(6)
+    expect(page.locator("#sweep-spec")).not_to_have_value("")
+    assert json.loads(page.input_value("#sweep-spec")) == SMALL
+    page.click("#sweep-check")  # as it was started: it checks again
+    expect(page.locator("#sweep-checked")).to_contain_text("small-glides: 6 points")
     assert watched.errors == []
 
 
 def test_cancel_a_longer_sweep(watched: Watched, server: Server) -> None:
     page = watched.page
     open_sweeps(page, server)
+    asked: list[str] = []  # the results calls: all once, then only what is new
+    page.on("request", lambda r: asked.append(r.url) if "/results" in r.url else None)
     paste(page, LONG)
     page.click("#sweep-start")
     page.wait_for_function(
@@ -179,6 +189,12 @@ def test_cancel_a_longer_sweep(watched: Watched, server: Server) -> None:
     expect(page.locator("#sweep-progress-text")).to_contain_text(f"{sweep['done']} / 40")
     results = api(server, "GET", f"/sweeps/{sweep['id']}/results").json()["results"]
     expect(page.locator("#sweep-table tr[data-index]")).to_have_count(len(results))
+    shown = page.locator("#sweep-table tr[data-index]").evaluate_all(
+        "rows => rows.map(r => Number(r.dataset.index))"
+    )
+    assert shown == [r["index"] for r in results]  # by index, each once
+    assert len(asked) >= 2 and "since=" not in asked[0], asked
+    assert all("since=" in url for url in asked[1:]), asked
     page.screenshot(path=str(ARTIFACTS / "sweep-cancelled.png"))
 
 
@@ -217,3 +233,32 @@ def test_bad_spec_shows_the_issue_and_keeps_the_text(watched: Watched, server: S
     expect(page.locator(STATUS)).to_have_text("completed", timeout=60_000)
     expect(issues).to_have_count(0)
     assert ours(server, "fixed-glides")["done"] == 1
+
+
+def test_the_top_bar_fits_with_its_title_at_narrow_widths(watched: Watched, server: Server) -> None:
+    page = watched.page
+    open_sweeps(page, server)
+    for width in (1280, 1024):
+        page.set_viewport_size({"width": width, "height": 720})
+        page.click("#show-planner")
+        expect(page.locator("#mission-title")).to_contain_text("New mission")
+        fit = page.evaluate("""() => {
+            const bar = document.querySelector('.topbar');
+            const title = document.querySelector('#mission-title');
+            const buttons = [...bar.querySelectorAll('button, summary, select')]
+                .filter(b => b.checkVisibility());
+            return {
+                barOverflow: bar.scrollWidth - bar.clientWidth,
+                titleClipped: title.scrollWidth - title.clientWidth,
+                outside: buttons.filter(b => { const r = b.getBoundingClientRect();
+                    return r.right > innerWidth || r.bottom > bar.getBoundingClientRect().bottom; })
+                    .map(b => b.textContent.trim()),
+                mainBottom: document.querySelector('#planner').getBoundingClientRect().bottom,
+            };
+        }""")  # fmt: skip
+        assert fit["barOverflow"] <= 0 and fit["outside"] == [], (width, fit)
+        assert fit["titleClipped"] <= 1, (width, fit)  # "New mission · not saved" in full
+        assert fit["mainBottom"] <= 720, (width, fit)  # the view below fills the rest, no more
+        page.screenshot(path=str(ARTIFACTS / f"topbar-{width}.png"), clip={
+            "x": 0, "y": 0, "width": width, "height": 100})  # fmt: skip
+    assert watched.errors == []

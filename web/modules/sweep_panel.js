@@ -1,7 +1,8 @@
 // The sweeps view: a sweep spec (one of the server's bundled seed studies, or pasted YAML or
 // JSON) checked and started on the server (POST /sweeps/check, POST /sweeps), its progress
-// followed until it ends, cancel, and its points — a table, one output drawn against one swept
-// parameter, the spec's PNG figures, the CSV — and the stored sweeps to reopen.
+// followed until it ends (only the points finished since the last look are fetched), cancel, and
+// its points — a table, one output drawn against one swept parameter, the spec's PNG figures,
+// the CSV — and the stored sweeps to reopen, their spec back in the text box.
 
 import { ApiError, get, objectUrl, post, request } from "./api.js";
 import { JobFollower, downloadLink, jobBar, showProgress, when } from "./batch_view.js";
@@ -33,6 +34,8 @@ export class SweepPanel {
     this.examples = [];
     this.sweep = null;
     this.follower = null;
+    this.points = [];
+    this.cursor = null; // where the next results call takes up (null: fetch them all)
     this.choice = null; // the plot's x, y and series for the open sweep
     this.figureUrls = [];
     this.renderForm();
@@ -42,7 +45,7 @@ export class SweepPanel {
   async open(sweepId = null) {
     if (!this.examples.length) this.loadExamples();
     this.refreshHistory();
-    if (sweepId) await this.show(sweepId);
+    if (sweepId) await this.reopen(sweepId);
     else if (!this.sweep) this.clearResults();
   }
 
@@ -165,6 +168,8 @@ export class SweepPanel {
       return;
     }
     this.sweep = sweep;
+    this.points = [];
+    this.cursor = null;
     this.choice = defaultChoice(sweep);
     this.renderShell(sweep);
     this.follower = new JobFollower(`/sweeps/${id}`, `Sweep ${id}`, {
@@ -226,10 +231,18 @@ export class SweepPanel {
     }
   }
 
+  /** The points finished since the last call (all of them the first time), kept by index. */
   async loadResults(id, status) {
-    const { results } = await get(`/sweeps/${id}/results`);
-    if (this.sweep?.id !== id) return;
-    this.points = results;
+    const added = [];
+    for (;;) {
+      const query = this.cursor === null ? {} : { since: this.cursor, limit: PAGE };
+      const page = await get(`/sweeps/${id}/results`, { query });
+      if (this.sweep?.id !== id) return;
+      added.push(...page.results);
+      this.cursor = page.cursor;
+      if (page.cursor >= page.total) break;
+    }
+    if (added.length) this.points = [...this.points, ...added].sort((a, b) => a.index - b.index);
     this.drawChart();
     this.renderTable(status);
     if (status.status !== "running" && status.status !== "queued") await this.showFigures(status);
@@ -312,10 +325,22 @@ export class SweepPanel {
         : el("p", { class: "hint" }, "none yet"));
   }
 
+  /** Sweep `id` followed, and the spec it was started with back in the text box. */
   async reopen(id) {
     history.replaceState(null, "", `#sweeps=${id}`);
-    await this.show(id);
+    await Promise.all([this.show(id), this.loadSpec(id)]);
     this.refreshHistory();
+  }
+
+  async loadSpec(id) {
+    try {
+      const spec = await get(`/sweeps/${id}/spec`);
+      this.text.value = JSON.stringify(spec, null, 2);
+      this.showIssues([]);
+      this.checked.textContent = `the spec sweep ${id} was started with`;
+    } catch (e) {
+      toast(`Sweep ${id} spec: ${e.message}`, "error");
+    }
   }
 }
 
