@@ -27,7 +27,6 @@ import copy
 import csv
 import io
 import itertools
-import json
 import math
 import re
 from collections.abc import Callable
@@ -35,17 +34,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 import sim_core
 from sim_core import Controls, Environment, InitialState, Vehicle, parse_vehicle
+from sim_core.documents import parse_document
 from sim_core.errors import (
-    NESTED_TOO_DEEPLY,
     GlideStationError,
     SimulationError,
     field_path,
-    too_deep,
 )
 from sim_core.simulation import summarize
 from sim_core.vehicle import read_vehicle_document
@@ -241,36 +238,13 @@ def _read(path: Path) -> Any:
     return load_text(text, path.name, json_only=path.suffix == ".json")
 
 
-class _NoAliasLoader(yaml.SafeLoader):
-    """YAML without aliases: a few bytes of nested aliases expand into a document too big to
-    walk, so text from the network may not use them."""
-
-    def compose_node(self, parent: Any, index: Any) -> Any:
-        if self.check_event(yaml.AliasEvent):
-            mark = self.peek_event().start_mark
-            raise yaml.composer.ComposerError(None, None, "aliases (*name) are not accepted", mark)
-        return super().compose_node(parent, index)
-
-
 def load_text(text: str, source: str, json_only: bool = False, aliases: bool = True) -> Any:
     """The document of a YAML or JSON text (JSON is YAML too; ``json_only``: strict JSON;
     ``aliases=False`` for text from elsewhere)."""
     try:
-        if json_only:
-            doc = json.loads(text)
-        else:
-            doc = yaml.load(text, Loader=yaml.SafeLoader if aliases else _NoAliasLoader)
-        json.dumps(doc, ensure_ascii=False, default=str).encode("utf-8")
-    except (json.JSONDecodeError, yaml.YAMLError) as e:
-        raise SweepError("(file)", source, f"not valid YAML/JSON: {e}") from None
-    except UnicodeEncodeError:  # a "\ud800" escape: no Unicode text holds a lone surrogate
-        raise SweepError("(file)", source, "holds an escaped lone surrogate: not text") from None
-    except RecursionError:
-        raise SweepError("(file)", source, NESTED_TOO_DEEPLY) from None
-    deep = too_deep(doc, "(file)")
-    if deep is not None:
-        raise SweepError(deep, None, NESTED_TOO_DEEPLY)
-    return doc
+        return parse_document(text, source, json_only=json_only, aliases=aliases)
+    except GlideStationError as e:
+        raise SweepError(e.field, e.value, e.message) from None
 
 
 EXAMPLES_DIR = Path(__file__).resolve().parent / "examples" / "sweeps"

@@ -7,18 +7,17 @@ in local coordinates, ready to plan or fly.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import ValidationError
 
 import sim_core
 from sim_core import Vehicle
+from sim_core.documents import parse_document
 from sim_core.errors import GlideStationError, field_path, jsonable
 
 from .geodesy import LocalFrame
@@ -95,9 +94,10 @@ def load_mission(path: str | Path) -> Mission:
     except OSError as e:
         raise MissionError([Issue("mission", str(path), f"cannot read: {e.strerror}")]) from None
     try:
-        doc = json.loads(text) if p.suffix == ".json" else yaml.safe_load(text)
-    except (json.JSONDecodeError, yaml.YAMLError) as e:
-        raise MissionError([Issue("(mission)", p.name, f"not valid YAML/JSON: {e}")]) from None
+        doc = parse_document(text, p.name, json_only=p.suffix == ".json")
+    except GlideStationError as e:
+        where = "(mission)" if e.field == "(file)" else e.field.replace("(file)", "(mission)")
+        raise MissionError([Issue(where, e.value, e.message)]) from None
     return parse_mission(doc)
 
 

@@ -15,13 +15,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from missions.ensemble import aggregate, members_csv
 from missions.perturbation import Perturbations
 from missions.sweep import load_sweep, rows_csv
 from missions.sweep_plot import plot_sweep
 from missions.validation import load_mission, resolve
+from sim_core.documents import parse_document
 from sim_core.errors import GlideStationError
 from sim_core.vehicle import read_vehicle_document
 
@@ -84,11 +83,11 @@ def _perturbations(path: str | None) -> Perturbations:
     if path is None:
         return Perturbations()
     try:
-        doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+        doc = parse_document(Path(path).read_text(encoding="utf-8"), path)
     except OSError as e:
         raise GlideStationError("--perturbations", path, f"cannot read: {e.strerror}") from None
-    except yaml.YAMLError as e:
-        raise GlideStationError("--perturbations", path, f"not valid YAML/JSON: {e}") from None
+    except GlideStationError as e:
+        raise GlideStationError("--perturbations", path, e.message) from None
     try:
         return Perturbations.model_validate(doc)
     except ValueError as e:

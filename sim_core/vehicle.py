@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import copy
 import hashlib
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -13,11 +12,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from pydantic import ValidationError
 
 from .core import layout as L
-from .errors import CommandError, VehicleError, field_path
+from .documents import parse_document
+from .errors import CommandError, GlideStationError, VehicleError, field_path
 from .vehicle_spec import (
     AXES,
     DERIVATIVE_ALIASES,
@@ -84,18 +83,14 @@ def list_vehicles() -> list[str]:
     return sorted(p.stem for p in PRESET_DIR.glob("*.yaml"))
 
 
-# libyaml when PyYAML has it: the pure-Python parser takes ~100 ms for a preset file
-_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-
-
 @lru_cache(maxsize=256)
 def _parsed_file(path: Path, mtime_ns: int, size: int) -> Any:
     """A file's document, parsed once per version of the file (its mtime and size)."""
     text = path.read_text(encoding="utf-8")
     try:
-        return json.loads(text) if path.suffix == ".json" else yaml.load(text, _YAML_LOADER)
-    except (yaml.YAMLError, json.JSONDecodeError) as e:
-        raise VehicleError("(file)", path.name, f"not valid YAML/JSON: {e}", str(path)) from None
+        return parse_document(text, path.name, json_only=path.suffix == ".json")
+    except GlideStationError as e:
+        raise VehicleError(e.field, e.value, e.message, str(path)) from None
 
 
 def _read_document(path: Path) -> Any:

@@ -76,3 +76,20 @@ def test_demo_runs():
 def test_vehicle_schema_exports():
     schema = cli("schema", "vehicle")
     assert "hull" in schema["properties"] and "schema" in schema["properties"]
+
+
+@pytest.mark.parametrize("suffix", [".yaml", ".json"])
+def test_files_nested_absurdly_deep_exit_2_with_the_reason(tmp_path, suffix):
+    """Python's parsers recurse: a file nested thousands deep is refused, not a traceback."""
+    deep = "[" * 5000 + "]" * 5000
+    mission = tmp_path / f"deep{suffix}"
+    mission.write_text('{"schema": "glidestation.mission/1", "behaviours": ' + deep + "}")
+    vehicle = tmp_path / f"vehicle{suffix}"
+    vehicle.write_text('{"extends": "slocum", "hull": ' + deep + "}")
+    for args in (("validate", str(mission)), ("plan", str(mission)),
+                 ("steady-glide", "--vehicle", str(vehicle), "--pitch-deg", "-25",
+                  "--net-buoyancy-kg", "-0.1")):  # fmt: skip
+        r = subprocess.run([sys.executable, "-m", "server.cli", *args], capture_output=True,
+                           text=True, timeout=120)  # fmt: skip
+        assert r.returncode == 2, (args, r.stderr[-500:])
+        assert "nested too deeply" in r.stderr and "Traceback" not in r.stderr, r.stderr[-500:]
