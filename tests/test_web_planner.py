@@ -525,3 +525,25 @@ def test_a_missing_token_is_asked_for_once(browser: Browser, server: Server) -> 
     expect(page.locator("#mission-title")).to_contain_text("r1", timeout=20_000)
     assert page.evaluate("localStorage.getItem('glidestation.token')") == TOKEN
     context.close()
+
+
+def test_a_run_opened_without_a_token_says_what_its_3d_view_needs(
+    browser: Browser, server: Server
+) -> None:
+    record = store(server, example("efolaga_sample"))
+    r = httpx.post(f"{server.url}/api/v1/missions/{record['id']}/runs", json={"speed": "max"},
+                   headers=auth(), timeout=30)  # fmt: skip
+    assert r.status_code == 201, r.text
+    run_id = r.json()["id"]
+    context = browser.new_context(viewport=VIEWPORT)
+    page = context.new_page()
+    page.goto(f"{server.url}/#run={run_id}")  # reads are open: the run shows, the 3D view waits
+    viewer = page.locator("#viewer")
+    expect(page.locator("#monitor")).to_be_visible()
+    expect(page.frame_locator("#viewer").locator("body")).to_contain_text("needs the API token")
+    assert viewer.get_attribute("src") is None
+    page.locator("#token-button").click()
+    page.locator("#token-input").fill(TOKEN)
+    page.locator("#token-save").click()
+    expect(viewer).to_have_attribute("src", re.compile(rf"^/viewer/\?run={run_id}&token="))
+    context.close()

@@ -23,6 +23,7 @@ export function getToken() {
 export function setToken(token) {
   if (token) localStorage.setItem(TOKEN_KEY, token.trim());
   else localStorage.removeItem(TOKEN_KEY);
+  window.dispatchEvent(new Event("tokenchange"));
 }
 
 /** An error answer: `problem` is the problem document (type, title, detail, issues…). */

@@ -23,6 +23,8 @@ export class Monitor extends EventTarget {
     this.run = null;
     this.drawQueued = false;
     this.mavlink = new RunMavlink(root.querySelector("#run-mavlink"));
+    // the 3D view is behind the token: it appears once one is set
+    window.addEventListener("tokenchange", () => this.id != null && this.showViewer(this.id));
     fill(root.querySelector("#plots"), ...this.charts.map((c) => c.node));
     this.speed = root.querySelector("#run-speed");
     fill(this.speed, ...SPEEDS.map(([v, t]) => el("option", { value: v }, t)));
@@ -30,6 +32,20 @@ export class Monitor extends EventTarget {
     root.querySelector("#run-pause").addEventListener("click", () =>
       this.control(this.run?.status === "paused" ? "resume" : "pause"));
     root.querySelector("#run-stop").addEventListener("click", () => this.control("stop"));
+  }
+
+  /** The run's 3D view, or what it takes to see it. */
+  showViewer(id) {
+    const viewer = this.root.querySelector("#viewer");
+    if (getToken()) {
+      viewer.removeAttribute("srcdoc");
+      viewer.src = `/viewer/?run=${id}&token=${encodeURIComponent(getToken())}`;
+      return;
+    }
+    viewer.removeAttribute("src");
+    viewer.srcdoc = `<body style="margin:0;display:grid;place-items:center;height:100vh;
+      background:#0b1b2b;color:#dbe4ee;font:15px system-ui,sans-serif;text-align:center">
+      <p>The 3D view needs the API token.<br>Set it with the <b>Token</b> button above.</p></body>`;
   }
 
   /** Show run `id`: its stored state and samples, then its live frames while it flies. */
@@ -41,8 +57,7 @@ export class Monitor extends EventTarget {
     this.charts.forEach((c) => c.clear());
     fill(this.root.querySelector("#events"));
     fill(this.root.querySelector("#run-summary"));
-    const viewer = this.root.querySelector("#viewer");
-    viewer.src = `/viewer/?run=${id}&token=${encodeURIComponent(getToken())}`;
+    this.showViewer(id);
     this.setDownloads(id);
     this.mavlink.follow(id);
     let run;
