@@ -213,9 +213,16 @@ class RedactTokens(logging.Filter):
     PATTERN = re.compile(r"(token=)[^&\s\"']+")
 
     def filter(self, record: logging.LogRecord) -> bool:
-        message = record.getMessage()
-        if "token=" in message:
-            record.msg, record.args = self.PATTERN.sub(r"\1***", message), ()
+        if "token=" not in record.getMessage():
+            return True
+        if isinstance(record.args, tuple) and record.args:
+            # redact inside the arguments: uvicorn's access formatter reads them one by one
+            # (client, method, path, version, status), so they must stay as many
+            record.args = tuple(
+                self.PATTERN.sub(r"\1***", a) if isinstance(a, str) else a for a in record.args
+            )
+        if isinstance(record.msg, str):
+            record.msg = self.PATTERN.sub(r"\1***", record.msg)
         return True
 
 

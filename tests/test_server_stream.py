@@ -13,6 +13,7 @@ import json
 import time
 from itertools import pairwise
 
+import httpx
 import pytest
 from server_harness import TOKEN, Server, example
 from websockets.exceptions import ConnectionClosed
@@ -133,6 +134,13 @@ def test_the_token_never_reaches_the_log(server: Server) -> None:
     """Browsers put the token in the stream's URL: the server logs the URL without it."""
     with connect(_url(server, 999_999, token=TOKEN)) as ws:
         _refusal(ws)
+    # an HTTP request with the token in its query (the viewer's address) is logged the same way
+    assert httpx.get(f"{server.url}/viewer/?run=1&token={TOKEN}").status_code < 500
+    assert httpx.get(f"{server.url}/viewer/?token=").status_code == 401
+    deadline = time.monotonic() + 5
+    while "GET /viewer/?token=" not in server.log.read_text() and time.monotonic() < deadline:
+        time.sleep(0.1)
     log = server.log.read_text()
     assert "/stream?token=***" in log or "&token=***" in log, log[-2000:]
-    assert TOKEN not in log
+    assert '"GET /viewer/?run=1&token=*** HTTP/1.1"' in log, log[-2000:]
+    assert TOKEN not in log and "Logging error" not in log, log[-3000:]
