@@ -147,7 +147,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         viewer = None
         if settings.viewer:  # viser's own thread and loopback port, up while the app is
-            viewer = Viewer(runs, db, app.state.catalogue, settings.viewer_port)
+            viewer = Viewer(
+                runs, db, app.state.catalogue, settings.viewer_port, jobs=app.state.batch
+            )
         app.state.viewer = viewer
         if mavlink is not None:
             mavlink.start()

@@ -12,7 +12,7 @@ from sqlalchemy import select
 from missions.geodesy import LocalFrame
 
 from .. import services
-from ..batch_jobs import ensemble_summary, get_ensemble
+from ..batch_jobs import BatchJobs, ensemble_summary, get_ensemble
 from ..db import Database
 from ..db.models import EnsembleRecord
 from ..problems import ApiProblem
@@ -72,11 +72,17 @@ def entry(db: Database, ensemble_id: int) -> EnsembleEntry | None:
         return None if row is None else EnsembleEntry(*row)
 
 
-def load(db: Database, catalogue: services.VehicleCatalogue, ensemble_id: int) -> EnsembleCorridor:
-    """The corridor of the members finished so far (404 as an ``ApiProblem``)."""
+def load(
+    db: Database,
+    catalogue: services.VehicleCatalogue,
+    ensemble_id: int,
+    jobs: BatchJobs | None = None,
+) -> EnsembleCorridor:
+    """The corridor of the members finished so far (404 as an ``ApiProblem``); while the
+    ensemble runs in ``jobs``, from the aggregate they keep in memory."""
     with db.sessions() as session:
         record = get_ensemble(session, ensemble_id)
-        summary = ensemble_summary(session, record)
+        summary = ensemble_summary(session, record, jobs=jobs)
         doc = record.mission
         origin = doc["origin"]
         frame = LocalFrame(float(origin["lat_deg"]), float(origin["lon_deg"]))

@@ -29,6 +29,7 @@ import viser.uplot
 from missions.geodesy import LocalFrame
 
 from .. import store
+from ..batch_jobs import BatchJobs
 from ..db import Database
 from ..problems import ApiProblem
 from ..routes import ROW_ID_MAX
@@ -109,10 +110,14 @@ class Viewer:
         catalogue: VehicleCatalogue,
         port: int = 0,
         rate_hz: float = 25.0,
+        jobs: BatchJobs | None = None,
     ) -> None:
+        """``jobs``: the app's ensembles and sweeps, whose running aggregates the corridors of
+        running ensembles are drawn from (else they are aggregated from the database)."""
         self.runs = runs
         self.db = db
         self.catalogue = catalogue
+        self.jobs = jobs
         self.rate_hz = rate_hz
         self.views: dict[int, RunView] = {}
         self.panels: dict[int, ClientPanel] = {}
@@ -301,7 +306,7 @@ class Viewer:
         if ensemble_id in self._unshowable_ensembles:
             return None
         try:
-            built = ensembles.load(self.db, self.catalogue, ensemble_id)
+            built = ensembles.load(self.db, self.catalogue, ensemble_id, self.jobs)
         except ApiProblem:  # no such ensemble
             return None
         except Exception as e:  # a summary the geometry cannot read: logged, not fatal
