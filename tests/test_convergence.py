@@ -27,6 +27,34 @@ def test_rk4_fourth_order_and_agrees_with_adaptive(slocum, still_water):
     assert errors[1] < 1e-6  # at the default dt the fixed step agrees with the adaptive path
 
 
+def test_moving_drives_converge_at_a_gliders_half_second_step(slocum, still_water):
+    """The pitch mass, the roll and the engine driven back and forth every 100 s: halving the
+    step from the Slocum preset's 0.5 s shrinks the error steadily (rate limits make the
+    drives' motion piecewise, so the order is below four), and at 0.5 s the hull is within a
+    few decimetres of the converged answer after 10 minutes and some 200 m of flight."""
+    settings = [
+        Controls(net_buoyancy_kg=-0.2, moving_mass_x_m=0.02, moving_mass_roll_rad=0.3),
+        Controls(net_buoyancy_kg=-0.2, moving_mass_x_m=0.025, moving_mass_roll_rad=-0.3),
+        Controls(net_buoyancy_kg=0.2, moving_mass_x_m=-0.02, moving_mass_roll_rad=0.0),
+        Controls(net_buoyancy_kg=0.2, moving_mass_x_m=-0.025, moving_mass_roll_rad=0.4),
+    ]
+
+    def swing(t: float, x: np.ndarray) -> Controls:
+        return settings[int(t // 100.0) % 4]
+
+    end = {}
+    for dt in (0.5, 0.25, 0.125, 0.0625):
+        start = InitialState((0, 0, 200.0))
+        traj = sim_core.simulate(
+            slocum, swing, 600.0, dt, still_water, start, control_dt=4.0, record_dt=600.0
+        )
+        assert traj.ok
+        end[dt] = traj.states[-1][:3]
+    errors = [float(np.abs(end[dt] - end[0.0625]).max()) for dt in (0.5, 0.25, 0.125)]
+    assert errors[0] > errors[1] * 2.5 and errors[1] > errors[2] * 2.5, errors
+    assert errors[0] < 0.3, errors
+
+
 def test_record_interval_does_not_change_the_answer(slocum, still_water):
     u = command_vector(slocum, Controls(net_buoyancy_kg=-0.1), still_water)
     x0 = initial_state(slocum, u, InitialState(velocity_body_mps=(0.2, 0, 0)))

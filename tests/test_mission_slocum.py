@@ -61,19 +61,21 @@ def test_time_and_energy_are_sensible(flown):
 
 
 def test_the_route_flies_the_same_at_half_the_physics_step(flown):
-    """The preset's half-second RK4 step is converged: at a quarter second the same route takes
-    the same time and energy, and the track stays within a few control cycles' travel of it
-    (an inflection or surfacing decided one 4 s cycle apart shifts it by about 2 m)."""
+    """The preset's half-second RK4 step is converged for the mission: at a quarter second the
+    same route takes the same time and energy, and reaches its waypoints at the same times
+    (the tracks themselves drift apart by metres where a decision falls one 4 s control cycle
+    later; tests/test_convergence.py holds the integration itself to the truth)."""
     resolved = resolve(load_mission(ROUTE))
     assert flown.summary["steps"] * 0.5 == pytest.approx(flown.summary["duration_s"], rel=0.01)
     fine = run_mission(resolved, record_dt=5.0, dt=0.25)
     for key in ("duration_s", "energy_j", "distance_m"):
         assert fine.summary[key] == pytest.approx(flown.summary[key], rel=0.01), key
-    n = min(len(fine.trajectory.t), len(flown.trajectory.t)) // 2  # the first half, in step
-    apart = np.linalg.norm(
-        fine.trajectory.position_ned[:n] - flown.trajectory.position_ned[:n], axis=1
-    )
-    assert apart.max() < 20.0
+
+    def arrivals(r):
+        return [e.t_s for e in r.events if e.kind == "waypoint"]
+
+    assert len(arrivals(fine)) == 3
+    assert arrivals(fine) == pytest.approx(arrivals(flown), rel=0.01)
 
 
 def test_crabs_into_the_cross_current(flown):

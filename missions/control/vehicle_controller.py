@@ -147,8 +147,9 @@ class VehicleController:
                 self._glide_cache[key] = (hi if pitch < 0 else lo, -(hi - lo) / 1.0)
         return self._glide_cache[key]
 
-    def _turn_gain(self, b: float, x_ff: float) -> float:
-        """Turn rate (rad/s) per unit of roll setting in the glide at (b, x_ff)."""
+    def _turn_gain(self, b: float, x_ff: float) -> tuple[float, float]:
+        """Turn rate (rad/s) per unit of roll setting in the glide at (b, x_ff), and the
+        glide's speed through the water there."""
         key = (b, x_ff)
         if key not in self._turn_cache:
             setting = 0.1 * self.roll_travel
@@ -157,9 +158,9 @@ class VehicleController:
                     self.vehicle, net_buoyancy_kg=key[0], moving_mass_x_m=key[1],
                     moving_mass_roll=setting, environment=self.env, continuation_steps=3,
                 )  # fmt: skip
-                self._turn_cache[key] = s.turn_rate_rps / setting
+                self._turn_cache[key] = (s.turn_rate_rps / setting, s.speed_mps)
             except (GlideStationError, SimulationError):
-                self._turn_cache[key] = 0.0
+                self._turn_cache[key] = (0.0, 0.0)
         return self._turn_cache[key]
 
     def _level_thrust(self, speed: float, nav: Nav, x: np.ndarray, u: np.ndarray) -> float:
@@ -279,9 +280,11 @@ class VehicleController:
         if self.roll_dofs and sp.roll_mass is not None:
             setting = sp.roll_mass
         elif self.roll_dofs and sp.heading_rad is not None and abs(b) > 1e-3:
-            gain = self._turn_gain(b, x_ff)
-            # the turn gain is the steady glide's: steer once the pitch is near it
-            if gain and abs(nav.pitch_rad - pitch_cmd) < 0.5 * abs(pitch_cmd):
+            gain, speed = self._turn_gain(b, x_ff)
+            # the turn gain is the steady glide's: steer once the pitch and the speed are near
+            # it (a roll set while the hull still gathers way overshoots the turn once it has)
+            settled = abs(nav.pitch_rad - pitch_cmd) < 0.5 * abs(pitch_cmd)
+            if gain and settled and nav.speed_mps > 0.7 * speed:
                 r_max = abs(gain) * 0.5 * self.roll_travel
                 e = wrap_angle(sp.heading_rad - nav.yaw_rad)
                 setting = min(max(e / HEADING_TIME_S, -r_max), r_max) / gain
