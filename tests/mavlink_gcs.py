@@ -114,3 +114,32 @@ def open_vehicle(http: httpx.Client, mission: dict, **body: Any) -> dict:
     r = http.post("/mavlink/vehicles", json={"mission_id": mission_id, **body}, headers=auth())
     assert r.status_code == 201, r.text
     return r.json()
+
+
+def follow_items(g: Gcs, until: int, timeout: float = 60.0) -> tuple[list[int], list[str]]:
+    """MISSION_ITEM_REACHED seqs and STATUSTEXT texts until item ``until`` is reached."""
+    reached: list[int] = []
+    texts: list[str] = []
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and until not in reached:
+        msg = g.conn.recv_match(type=["MISSION_ITEM_REACHED", "STATUSTEXT"], blocking=True,
+                                timeout=1)  # fmt: skip
+        if msg is None:
+            continue
+        if msg.get_type() == "MISSION_ITEM_REACHED":
+            reached.append(msg.seq)
+        else:
+            texts.append(msg.text)
+    assert until in reached, (reached, texts)
+    return reached, texts
+
+
+def last_run(http: httpx.Client, system_id: int) -> dict[str, Any]:
+    """The vehicle's last run, once it is no longer running."""
+    vehicle = next(x for x in http.get("/mavlink/vehicles").json()["items"]
+                   if x["system_id"] == system_id)  # fmt: skip
+    deadline = time.monotonic() + 20
+    while (run := http.get(f"/runs/{vehicle['last_run_id']}").json())["status"] == "running":
+        assert time.monotonic() < deadline, run
+        time.sleep(0.2)
+    return run

@@ -7,14 +7,13 @@ from __future__ import annotations
 
 import copy
 import re
-import time
 from collections.abc import Iterator
 from typing import Any
 
 import httpx
 import numpy as np
 import pytest
-from mavlink_gcs import SHORT_ROUTE, Gcs, gcs, mavlink, open_vehicle
+from mavlink_gcs import SHORT_ROUTE, Gcs, follow_items, gcs, last_run, mavlink, open_vehicle
 from server_harness import Server
 
 from missions.runner import MissionRunner
@@ -75,34 +74,6 @@ def _start(g: Gcs) -> None:
     g.wait("MISSION_CURRENT", 5, seq=3)  # flying to the first waypoint
 
 
-def _follow(g: Gcs, until: int) -> tuple[list[int], list[str]]:
-    reached: list[int] = []
-    texts: list[str] = []
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and until not in reached:
-        msg = g.conn.recv_match(type=["MISSION_ITEM_REACHED", "STATUSTEXT"], blocking=True,
-                                timeout=1)  # fmt: skip
-        if msg is None:
-            continue
-        if msg.get_type() == "MISSION_ITEM_REACHED":
-            reached.append(msg.seq)
-        else:
-            texts.append(msg.text)
-    assert until in reached, (reached, texts)
-    return reached, texts
-
-
-def _last_run(http: httpx.Client, system_id: int) -> dict[str, Any]:
-    """The vehicle's last run, once it has ended."""
-    vehicle = next(x for x in http.get("/mavlink/vehicles").json()["items"]
-                   if x["system_id"] == system_id)  # fmt: skip
-    deadline = time.monotonic() + 20
-    while (run := http.get(f"/runs/{vehicle['last_run_id']}").json())["status"] == "running":
-        assert time.monotonic() < deadline, run
-        time.sleep(0.2)
-    return run
-
-
 def test_upload_during_a_run_replaces_the_plan_flown(http: httpx.Client) -> None:
     new_items = _items_of(http, NEW_ROUTE)
     v = open_vehicle(http, SHORT_ROUTE)
@@ -116,10 +87,10 @@ def test_upload_during_a_run_replaces_the_plan_flown(http: httpx.Client) -> None
         assert g.command(SET_MODE, CUSTOM, 3) == mavlink.MAV_RESULT_ACCEPTED  # AUTO
         current = g.wait("MISSION_CURRENT", 5, total=7)  # the new list, same item number
         assert current.seq == 3 and current.mission_state == mavlink.MISSION_STATE_ACTIVE
-        reached, texts = _follow(g, 6)
+        reached, texts = follow_items(g, 6)
         assert reached == [3, 4, 6], (reached, texts)
         assert len(g.download()) == 7  # what the vehicle holds is what it flies
-    run = _last_run(http, v["system_id"])
+    run = last_run(http, v["system_id"])
     assert run["status"] == "completed" and run["mission_revision"] == 1  # started on 1
     replaced = next(e for e in run["events"] if e["kind"] == "mission_replaced")
     assert replaced["data"] == {"revision": 2, "behaviour": 0, "waypoint": 0, "item": 3}
@@ -141,11 +112,11 @@ def test_upload_the_run_cannot_take_is_flown_from_the_next_run(http: httpx.Clien
         _start(g)
         g.drain()
         assert g.upload(moved) == mavlink.MAV_MISSION_ACCEPTED  # stored all the same
-        reached, texts = _follow(g, 7)
+        reached, texts = follow_items(g, 7)
         assert reached == [3, 4, 5, 7], (reached, texts)  # the old list to its end
         said = "".join(texts)  # a long text comes in 50-character chunks
         assert "the run flies on with its mission: run " in said, texts
         assert "cannot take the new mission: the revision's origin is 111 m from the run's" in said
         g.wait("MISSION_CURRENT", 5, total=7)  # between runs: the new list
-    run = _last_run(http, v["system_id"])
+    run = last_run(http, v["system_id"])
     assert not [e for e in run["events"] if e["kind"] == "mission_replaced"]

@@ -7,14 +7,12 @@ current item set before the run as its start."""
 from __future__ import annotations
 
 import re
-import time
 from collections.abc import Iterator
-from typing import Any
 
 import httpx
 import numpy as np
 import pytest
-from mavlink_gcs import SHORT_ROUTE, Gcs, gcs, mavlink, open_vehicle
+from mavlink_gcs import SHORT_ROUTE, Gcs, follow_items, gcs, last_run, mavlink, open_vehicle
 from server_harness import Server
 
 from missions.formats.items import Place, items_and_places, mission_to_items, next_place
@@ -104,30 +102,6 @@ def _start(g: Gcs) -> None:
     assert g.command(mavlink.MAV_CMD_MISSION_START) == mavlink.MAV_RESULT_ACCEPTED
 
 
-def _follow(g: Gcs, until: int, timeout: float = 60.0) -> tuple[list[int], list[str]]:
-    """MISSION_ITEM_REACHED and STATUSTEXT until item ``until`` is reached."""
-    reached: list[int] = []
-    texts: list[str] = []
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and until not in reached:
-        msg = g.conn.recv_match(type=["MISSION_ITEM_REACHED", "STATUSTEXT"], blocking=True,
-                                timeout=1)  # fmt: skip
-        if msg is None:
-            continue
-        if msg.get_type() == "MISSION_ITEM_REACHED":
-            reached.append(msg.seq)
-        else:
-            texts.append(msg.text)
-    assert until in reached, (reached, texts)
-    return reached, texts
-
-
-def _run_of(http: httpx.Client, system_id: int) -> dict[str, Any]:
-    vehicle = next(x for x in http.get("/mavlink/vehicles").json()["items"]
-                   if x["system_id"] == system_id)  # fmt: skip
-    return http.get(f"/runs/{vehicle['last_run_id']}").json()
-
-
 def test_set_current_skips_ahead_during_a_run(http: httpx.Client) -> None:
     v = open_vehicle(http, SHORT_ROUTE)
     with gcs(v["port"], target=v["system_id"]) as g:
@@ -137,10 +111,10 @@ def test_set_current_skips_ahead_during_a_run(http: httpx.Client) -> None:
         assert g.command(SET_CURRENT, WAYPOINTS[2]) == mavlink.MAV_RESULT_ACCEPTED
         current = g.wait("MISSION_CURRENT", 3)
         assert current.seq == WAYPOINTS[2] and current.mission_state == mavlink.MISSION_STATE_ACTIVE
-        reached, texts = _follow(g, SURFACE)
+        reached, texts = follow_items(g, SURFACE)
         assert reached == [WAYPOINTS[2], SURFACE], (reached, texts)
         assert "waypoint 2 reached" in texts and "waypoint 0 reached" not in texts
-    run = _run_of(http, v["system_id"])
+    run = last_run(http, v["system_id"])
     jump = next(e for e in run["events"] if e["kind"] == "jump")
     assert jump["message"] == "jumped to item 5 (behaviours[0] waypoint 2)"
     events = [e for e in run["events"] if e["kind"] in ("jump", "waypoint")]
@@ -155,13 +129,13 @@ def test_legacy_set_current_goes_ahead_then_back(http: httpx.Client) -> None:
         g.wait("MISSION_CURRENT", 5, seq=WAYPOINTS[0])
         g.mav.mission_set_current_send(g.target, 1, WAYPOINTS[1])
         assert g.wait("MISSION_CURRENT", 3, seq=WAYPOINTS[1]).total == 8
-        reached, _ = _follow(g, WAYPOINTS[1])
+        reached, _ = follow_items(g, WAYPOINTS[1])
         assert reached == [WAYPOINTS[1]]
         g.mav.mission_set_current_send(g.target, 1, WAYPOINTS[0])  # back to the first
         g.wait("MISSION_CURRENT", 3, seq=WAYPOINTS[0])
-        reached, _ = _follow(g, SURFACE)
+        reached, _ = follow_items(g, SURFACE)
         assert reached == [*WAYPOINTS, SURFACE]
-    run = _run_of(http, v["system_id"])
+    run = last_run(http, v["system_id"])
     order = [e["data"]["index"] for e in run["events"] if e["kind"] == "waypoint"]
     assert order == [1, 0, 1, 2]
 
@@ -189,11 +163,11 @@ def test_settings_home_and_bad_sequences(http: httpx.Client) -> None:
         assert g.wait("STATUSTEXT", 3).text == "no item 500: the mission has items 0 to 7"
         assert g.wait("MISSION_CURRENT", 3).seq == 4
         _start(g)  # the run starts at the current item: waypoint 1
-        reached, _ = _follow(g, SURFACE)
+        reached, _ = follow_items(g, SURFACE)
         assert reached == [4, 5, SURFACE]
         # the run is over; the mission as a whole is still there to fly
         g.wait("MISSION_CURRENT", 5, mission_state=mavlink.MISSION_STATE_COMPLETE)
-    run = _run_of(http, v["system_id"])
+    run = last_run(http, v["system_id"])
     assert run["status"] == "completed"
     assert [e["data"]["index"] for e in run["events"] if e["kind"] == "waypoint"] == [1, 2]
 
