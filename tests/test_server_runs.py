@@ -22,7 +22,7 @@ import sim_core
 from server.client import ApiError, GlideStation
 
 SHORT = "hsug_pool"  # 86 s of simulated time
-LONG = "slocum_route"  # days: never finishes within a test
+LONG = "slocum_route"  # 8 hours: at real time it never finishes within a test
 CAP = 4  # the default GLIDESTATION_MAX_CONCURRENT_RUNS
 
 
@@ -93,7 +93,11 @@ def _requested_surfacings(gs: GlideStation, run_id: int) -> list[dict]:
 
 
 def test_surface_on_request_then_carry_on(gs: GlideStation, http: httpx.Client) -> None:
-    run_id = gs.start_run(_mission(gs, LONG), speed="max")["id"]
+    # as fast as possible the route flies in a second or two: round it ten times, so that the
+    # request cannot meet the route's end
+    doc = example(LONG)
+    doc["behaviours"][0]["waypoints"] *= 10
+    run_id = gs.start_run(gs.create_mission(doc)["id"], speed="max")["id"]
     _wait_status(gs, run_id, "running")
     asked = gs.surface_run(run_id)["sim_time_s"]
     deadline = time.monotonic() + 60
@@ -102,8 +106,8 @@ def test_surface_on_request_then_carry_on(gs: GlideStation, http: httpx.Client) 
         time.sleep(0.2)
     assert requested[0]["t_s"] >= asked
     deadline = time.monotonic() + 60
-    while gs.run_status(run_id)["events"][-1]["kind"] in ("surfaced", "gps_fix"):
-        assert time.monotonic() < deadline
+    while (run := gs.run_status(run_id))["events"][-1]["kind"] in ("surfaced", "gps_fix"):
+        assert time.monotonic() < deadline, (run["status"], run["events"][-4:])
         time.sleep(0.2)  # the mission carries on after the fix and comms
     assert len(_requested_surfacings(gs, run_id)) == 1  # once per request
     assert gs.stop_run(run_id)["status"] == "stopped"
