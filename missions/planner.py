@@ -297,8 +297,6 @@ class _Planner:
         self.env = resolved.environment
         self.cache = cache
         self.water, self.still = cache.still_water(self.env)
-        # vehicles with heave jets and an engine change depth straight up and down
-        self._vertical = bool(self.v.vertical_thrusters() and self.v.engine_names)
         spec = self.v.spec
         self.hotel_w = spec.hull.hotel_power_w.value
         self.capacity = spec.battery.capacity_j.value
@@ -743,7 +741,7 @@ class _Planner:
     def _surface(self, hold_s: float, final: bool = False) -> None:
         """Climb to the surface from wherever the vehicle is, and hold there."""
         s = self.s
-        if s.z > DEPTH_EPS_M and self._vertical:
+        if s.z > DEPTH_EPS_M and self.v.changes_depth_vertically:
             self._vertical_transit(0.0, slow_down=False, tolerance_m=AT_SURFACE_M)
         elif s.z > DEPTH_EPS_M:
             self._change_depth(0.0)
@@ -1010,7 +1008,7 @@ class _Planner:
 
     def _hover(self, i: int, b: Hover) -> dict[str, Any]:
         s = self.s
-        if self._vertical:
+        if self.v.changes_depth_vertically:
             self._vertical_transit(b.depth_m, slow_down=True, tolerance_m=b.depth_tolerance_m)
         else:
             self._change_depth(b.depth_m)

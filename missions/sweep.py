@@ -39,11 +39,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 import sim_core
 from sim_core import Controls, Environment, InitialState, Vehicle, parse_vehicle
 from sim_core.documents import parse_document
-from sim_core.errors import (
-    GlideStationError,
-    SimulationError,
-    field_path,
-)
+from sim_core.errors import GlideStationError, SimulationError, field_path
 from sim_core.simulation import summarize
 from sim_core.vehicle import read_vehicle_document
 
@@ -121,50 +117,44 @@ class SweepSpec(BaseModel):
             try:
                 check_parameter(self.evaluate, name)
             except ValueError as e:
-                raise SpecCheckError(self._where(name), name, str(e)) from None
+                raise SweepError(self._where(name), name, str(e)) from None
         for name, values in self.grid.items():
             if not values:
-                raise SpecCheckError(
-                    f"grid.{name}", values, f"grid.{name}: needs at least one value"
-                )
+                raise SweepError(f"grid.{name}", values, f"grid.{name}: needs at least one value")
         vehicles = [("vehicle", self.vehicle), ("fixed.vehicle", self.fixed.get("vehicle"))]
         vehicles += [(f"grid.vehicle[{i}]", v) for i, v in enumerate(self.grid.get("vehicle", []))]
         vehicles += [(f"points[{i}].vehicle", p.get("vehicle")) for i, p in enumerate(self.points)]
         for where, v in vehicles:
             if v is not None and not isinstance(v, str):
-                raise SpecCheckError(
-                    where, v, f"vehicle {v!r}: a vehicle is a preset name or a file"
-                )
+                raise SweepError(where, v, f"vehicle {v!r}: a vehicle is a preset name or a file")
         if self.evaluate in ("mission", "plan") and self.mission is None:
-            raise SpecCheckError("mission", None, f"evaluate {self.evaluate!r} needs a mission")
+            raise SweepError("mission", None, f"evaluate {self.evaluate!r} needs a mission")
         if (
             self.evaluate not in ("mission", "plan")
             and self.vehicle is None
             and ("vehicle" not in names)
         ):
-            raise SpecCheckError(
-                "vehicle", None, "give a vehicle (or sweep the parameter 'vehicle')"
-            )
+            raise SweepError("vehicle", None, "give a vehicle (or sweep the parameter 'vehicle')")
         known = OUTPUTS[self.evaluate]
         if known is not None:
             for i, out in enumerate(self.outputs):
                 if out not in known:
-                    raise SpecCheckError(
+                    raise SweepError(
                         f"outputs[{i}]", out,
                         f"output {out!r}: {self.evaluate} gives {', '.join(sorted(known))}",
                     )  # fmt: skip
         size = math.prod(len(v) for v in self.grid.values()) * max(1, len(self.points))
         if size > MAX_POINTS:
-            raise SpecCheckError("grid", size, f"{size} points: at most {MAX_POINTS}")
+            raise SweepError("grid", size, f"{size} points: at most {MAX_POINTS}")
         for i, p in enumerate(self.plots):
             for key, name in (("x", p.x), ("series", p.series)):
                 if name is not None and name not in names:
                     reason = f"plot {p.file}: {name!r} is not a swept parameter"
-                    raise SpecCheckError(f"plots[{i}].{key}", name, reason)
+                    raise SweepError(f"plots[{i}].{key}", name, reason)
             for j, y in enumerate(p.y):
                 if y not in self.outputs:
                     reason = f"plot {p.file}: {y!r} is not among the outputs"
-                    raise SpecCheckError(f"plots[{i}].y[{j}]", y, reason)
+                    raise SweepError(f"plots[{i}].y[{j}]", y, reason)
         return self
 
     def _where(self, name: str) -> str:
@@ -175,16 +165,6 @@ class SweepSpec(BaseModel):
             return f"grid.{name}"
         i = next(i for i, p in enumerate(self.points) if name in p)
         return f"points[{i}].{name}"
-
-
-class SpecCheckError(ValueError):
-    """A spec that fails a check across its fields: where (a path in the spec) and the value."""
-
-    def __init__(self, path: str, value: Any, reason: str) -> None:
-        super().__init__(reason)
-        self.path = path
-        self.value = value
-        self.reason = reason
 
 
 def check_parameter(evaluation: str, name: str) -> None:
@@ -215,8 +195,8 @@ def parse_sweep(doc: Any, source: str = "sweep") -> SweepSpec:
     except ValidationError as e:
         err = e.errors()[0]
         cause = err.get("ctx", {}).get("error")
-        if isinstance(cause, SpecCheckError):
-            raise SweepError(cause.path, cause.value, cause.reason) from None
+        if isinstance(cause, SweepError):  # a check across fields: it knows the path
+            raise cause from None
         path = field_path(tuple(err["loc"]), frozenset(), "(sweep)")
         raise SweepError(path, err.get("input"), err["msg"].removeprefix("Value error, ")) from None
 

@@ -74,11 +74,8 @@ def transit_time_s(
     rate = abs(b_full) / max(swing_s, 1e-9)  # kg/s
     left, b, t = abs(distance_m), b_start, 0.0
     while left > tolerance_m and t < 1e6:
-        target = buoyancy_for(wanted_speed(left, w_full, swing_s, slow_down), b_full, w_full)
-        b += max(min(target - b, rate * STEP_S), -rate * STEP_S)
-        left -= (
-            min(speed_of(b, b_full, w_full), wanted_speed(left, w_full, swing_s, slow_down))
-            * STEP_S
-        )
+        want = wanted_speed(left, w_full, swing_s, slow_down)
+        b += max(min(buoyancy_for(want, b_full, w_full) - b, rate * STEP_S), -rate * STEP_S)
+        left -= min(speed_of(b, b_full, w_full), want) * STEP_S
         t += STEP_S
     return t

@@ -51,6 +51,7 @@ class Dof:
     axis: tuple[float, float, float]
     travel: tuple[float, float]
     trim: float
+    rate: float  # m/s or rad/s at most
 
 
 # discriminator tags of the vehicle schema's unions
@@ -280,7 +281,7 @@ class Vehicle:
                 dof_rows.append([lo, hi, rate, DRIVE_KP, DRIVE_KV, t.power_w.value])
                 self.dofs.append(
                     Dof(f"{m.name}.translation", m.name, "translation", t.axis.value, (lo, hi),
-                        t.trim_m.value)
+                        t.trim_m.value, rate)
                 )  # fmt: skip
             if m.rotation is not None:
                 r = m.rotation
@@ -290,7 +291,15 @@ class Vehicle:
                 rate = math.radians(r.max_rate_dps.value)
                 dof_rows.append([lo, hi, rate, DRIVE_KP, DRIVE_KV, r.power_w.value])
                 self.dofs.append(
-                    Dof(f"{m.name}.rotation", m.name, "rotation", (1.0, 0.0, 0.0), (lo, hi), 0.0)
+                    Dof(
+                        f"{m.name}.rotation",
+                        m.name,
+                        "rotation",
+                        (1.0, 0.0, 0.0),
+                        (lo, hi),
+                        0.0,
+                        rate,
+                    )
                 )
         dofs = np.array(dof_rows, dtype=float).reshape(-1, L.DOF_SIZE)
 
@@ -533,6 +542,12 @@ class Vehicle:
     def vertical_thrusters(self) -> list[str]:
         """Thrusters that push along the body z axis (eFolaga's heave jets)."""
         return [t.name for t in self.spec.thrusters if abs(t.direction.value[2]) > 0.9]
+
+    @property
+    def changes_depth_vertically(self) -> bool:
+        """Heave jets and a buoyancy engine: hover depth changes and surfacing go straight up
+        or down on the engine (the eFolaga), not along a glide."""
+        return bool(self.vertical_thrusters() and self.engine_names)
 
     def find_dofs(self, kind: str, axis_index: int | None = None) -> list[Dof]:
         """Drives of a kind (and, for translations, along a body axis)."""

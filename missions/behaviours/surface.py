@@ -52,7 +52,7 @@ class SurfaceBehaviour(Behaviour):
             # at the surface: all the buoyancy there is, level
             return Setpoint("surface", pitch_rad=0.0, net_buoyancy_kg=hi)
         v = ctx.vehicle
-        if v.vertical_thrusters() and v.engine_names:
+        if v.changes_depth_vertically:
             # vertical jets: straight up, as the eFolaga resurfaces
             return Setpoint("hover", depth_m=0.0, net_buoyancy_kg=hi, heading_rad=nav.yaw_rad)
         if v.propulsion_thrusters() and not self.glide_up:

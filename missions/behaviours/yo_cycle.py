@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import math
 
-from sim_core.core import layout as L
-
 from ..navigation import Nav
 from ..schema import YoProfile
 from ..setpoint import Setpoint
@@ -92,7 +90,7 @@ class YoCycle:
         v = ctx.vehicle
         k = self.pitch_dof
         position = ctx.x[v.state_offsets["dof"].start + k]
-        return abs(position - v.dofs[k].trim) / v.arrays[8][k, L.DOF_RATE]
+        return abs(position - v.dofs[k].trim) / v.dofs[k].rate
 
     def _setpoint(self, nav: Nav, heading: float | None) -> Setpoint:
         if self.diving:

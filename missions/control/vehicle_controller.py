@@ -101,6 +101,8 @@ class VehicleController:
         self.b_range = vehicle.net_buoyancy_range_kg(self.rho) if vehicle.engine_names else (0, 0)
         # hover: the engine's share of holding a depth (kg), from the jets' mean push
         self.hover_trim_kg = 0.0
+        # N down in the body frame per N of each thruster's thrust
+        self._heave_push = {t.name: t.direction.value[2] for t in spec.thrusters}
         self._vertical: dict[bool, tuple[float, float]] = {}  # rising → (buoyancy, speed)
         # lateral jets in pairs push sideways without turning: side-slip can be held at zero
         self.lateral_pairs = sum(abs(t.direction.value[1]) > 0.9 for t in spec.thrusters) >= 4
@@ -195,7 +197,7 @@ class VehicleController:
         b = sp.net_buoyancy_kg if sp.net_buoyancy_kg is not None else 0.0
         self._heave_w = None
         if sp.mode == "hover" and sp.depth_m is not None:
-            b = self._hover_heave(sp, nav, x, b, dt)
+            b = self._hover_heave(sp, nav, x, b)
         if self.vehicle.engine_names:
             b = min(max(b, self.b_range[0]), self.b_range[1])
             cmd.update(self._engine_commands(b))
@@ -212,7 +214,7 @@ class VehicleController:
             self._vertical[rising] = vertical_transit.full_speed(self.vehicle, self.env, rising)
         return self._vertical[rising]
 
-    def _hover_heave(self, sp: Setpoint, nav: Nav, x: np.ndarray, b: float, dt: float) -> float:
+    def _hover_heave(self, sp: Setpoint, nav: Nav, x: np.ndarray, b: float) -> float:
         """Buoyancy for a hover depth, and the vertical speed the jets are to keep (down +)."""
         assert sp.depth_m is not None
         dz = sp.depth_m - nav.depth_m
@@ -235,13 +237,9 @@ class VehicleController:
         self._heave_w = math.copysign(min(w_want, w_now), dz)
         return b_cmd
 
-    def _offload_heave(self, names: list[str], values: np.ndarray, nav: Nav, dt: float) -> None:
+    def _offload_heave(self, names: list[str], values: np.ndarray, dt: float) -> None:
         """Move the jets' mean heave push onto the buoyancy engine, slowly."""
-        push = 0.0  # N, down in the body frame
-        for n, f in zip(names, values, strict=True):
-            i = self.vehicle.thruster_names.index(n) if n in self.vehicle.thruster_names else -1
-            if i >= 0:
-                push += f * self.vehicle.spec.thrusters[i].direction.value[2]
+        push = sum(f * self._heave_push.get(n, 0.0) for n, f in zip(names, values, strict=True))
         lo, hi = self.b_range
         self.hover_trim_kg -= push / 9.81 * min(dt / OFFLOAD_TIME_S, 1.0)
         self.hover_trim_kg = min(max(self.hover_trim_kg, lo), hi)
@@ -382,7 +380,7 @@ class VehicleController:
         names, values = self._allocate(nav, x, u, want, weight, cmd)
         holding = sp.depth_m is not None and abs(sp.depth_m - nav.depth_m) < HOLD_BAND_M
         if self._heave_w is not None and sp.net_buoyancy_kg is None and holding:
-            self._offload_heave(names, values, nav, dt)
+            self._offload_heave(names, values, dt)
 
     def _allocate(
         self,
